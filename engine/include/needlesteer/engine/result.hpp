@@ -1,0 +1,52 @@
+#pragma once
+// Result<T>: the value of an operation that can fail on user input, or a message saying what failed
+// (which file, element or parameter, and why). Nothing in the engine throws across its API or aborts.
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+
+namespace needlesteer::engine {
+
+struct Error {
+  std::string message;
+};
+
+template <typename T>
+class [[nodiscard]] Result {
+ public:
+  Result(T value) : data_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(Error error) : data_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
+
+  bool ok() const { return std::holds_alternative<T>(data_); }
+  explicit operator bool() const { return ok(); }
+  const T& value() const& { return std::get<T>(data_); }
+  T& value() & { return std::get<T>(data_); }
+  T&& value() && { return std::get<T>(std::move(data_)); }
+  const T& operator*() const& { return value(); }
+  T& operator*() & { return value(); }
+  const T* operator->() const { return &value(); }
+  T* operator->() { return &value(); }
+  const std::string& error() const { return std::get<Error>(data_).message; }
+
+ private:
+  std::variant<T, Error> data_;
+};
+
+// Status: a Result without a value.
+class [[nodiscard]] Status {
+ public:
+  Status() = default;
+  Status(Error error) : error_(std::move(error.message)) {}  // NOLINT(google-explicit-constructor)
+  static Status success() { return {}; }
+  bool ok() const { return !error_.has_value(); }
+  explicit operator bool() const { return ok(); }
+  const std::string& error() const { return *error_; }
+
+ private:
+  std::optional<std::string> error_;
+};
+
+inline Error makeError(std::string message) { return Error{std::move(message)}; }
+
+}  // namespace needlesteer::engine

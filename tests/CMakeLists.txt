@@ -1,0 +1,31 @@
+# Test suite: GoogleTest for engine and io, QtTest for ui. Labels: unit, gui, slow.
+include(GoogleTest)
+
+# One GoogleTest executable per layer and speed class; every *_test.cpp of a folder goes in it.
+function(needlesteer_gtest name label)
+  cmake_parse_arguments(ARG "" "" "GLOBS;LIBS" ${ARGN})
+  file(GLOB _srcs CONFIGURE_DEPENDS ${ARG_GLOBS})
+  if(NOT _srcs)
+    return()
+  endif()
+  add_executable(${name} ${_srcs})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main needlesteer_warnings)
+  target_compile_definitions(${name} PRIVATE NEEDLESTEER_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    NEEDLESTEER_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS ${label} ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+endfunction()
+
+needlesteer_gtest(needlesteer_engine_tests unit GLOBS engine/*_test.cpp LIBS needlesteer_engine)
+needlesteer_gtest(needlesteer_engine_slow_tests slow GLOBS engine/*_slowtest.cpp LIBS needlesteer_engine)
+
+if(NOT NEEDLESTEER_ENGINE_ONLY)
+  needlesteer_gtest(needlesteer_io_tests unit GLOBS io/*_test.cpp LIBS needlesteer_io)
+  needlesteer_gtest(needlesteer_io_slow_tests slow GLOBS io/*_slowtest.cpp LIBS needlesteer_io)
+  add_subdirectory(ui)
+  add_subdirectory(app)
+endif()
+
+if(NEEDLESTEER_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
