@@ -41,8 +41,10 @@ if(NOT NEEDLESTEER_ENGINE_ONLY)
   find_package(OpenIGTLink REQUIRED)
   add_library(needlesteer::openigtlink INTERFACE IMPORTED)
   target_include_directories(needlesteer::openigtlink SYSTEM INTERFACE ${OpenIGTLink_INCLUDE_DIRS})
-  target_link_directories(needlesteer::openigtlink INTERFACE ${OpenIGTLink_LIBRARY_DIRS})
-  target_link_libraries(needlesteer::openigtlink INTERFACE OpenIGTLink)
+  find_library(OpenIGTLink_LIBRARY NAMES OpenIGTLink HINTS ${OpenIGTLink_LIBRARY_DIRS} REQUIRED)
+  target_link_libraries(needlesteer::openigtlink INTERFACE ${OpenIGTLink_LIBRARY} Threads::Threads)
+  set(NEEDLESTEER_OPENIGTLINK_VERSION
+    "${OpenIGTLink_VERSION_MAJOR}.${OpenIGTLink_VERSION_MINOR}.${OpenIGTLink_VERSION_PATCH}")
 
   find_program(XVFB_RUN_EXECUTABLE xvfb-run)
 endif()

@@ -1,0 +1,33 @@
+#pragma once
+// One needlesteer-cli subcommand: its name, help, options and the function that runs it.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "arg_parser.hpp"
+
+namespace needlesteer::cli {
+
+// Exit codes: 0 success, 1 the command ran and failed (bad input file, diverged simulation...),
+// 2 the command line itself is wrong.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+struct Command {
+  std::string name;
+  std::string summary;
+  std::string usage;  // the arguments after the command name
+  std::vector<OptionSpec> options;
+  int minPositional = 0;
+  int maxPositional = 0;
+  std::function<int(const ParsedArgs&)> run;
+};
+
+// Every subcommand, in the order `--help` lists them. Each is defined in its own cmd_*.cpp.
+std::vector<Command> allCommands();
+
+Command versionCommand();
+Command demoCommand();
+
+}  // namespace needlesteer::cli
