@@ -1,0 +1,127 @@
+#include "needlesteer/engine/sparse_cholesky.hpp"
+
+#include <cholmod.h>
+
+#include <string>
+
+namespace needlesteer::engine {
+
+struct SparseCholesky::Impl {
+  cholmod_common common{};
+  cholmod_factor* factor = nullptr;
+  // Workspaces kept between solves so that a control step does not allocate (cholmod_solve2).
+  mutable cholmod_dense* x = nullptr;
+  mutable cholmod_dense* y = nullptr;
+  mutable cholmod_dense* e = nullptr;
+  mutable cholmod_dense* tmp = nullptr;
+  int n = 0;
+  bool numeric = false;
+
+  Impl() {
+    cholmod_start(&common);
+    common.supernodal = CHOLMOD_AUTO;
+    common.final_ll = 1;  // LLᵀ also for simplicial factors: the half solves need it
+    common.print = 0;
+  }
+  ~Impl() {
+    for (cholmod_dense** d : {&x, &y, &e, &tmp}) cholmod_free_dense(d, &common);
+    if (factor) cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
+
+  // A view of an Eigen matrix as a CHOLMOD matrix, without copying.
+  static cholmod_sparse view(const Eigen::SparseMatrix<double>& A) {
+    cholmod_sparse s{};
+    s.nrow = static_cast<size_t>(A.rows());
+    s.ncol = static_cast<size_t>(A.cols());
+    s.nzmax = static_cast<size_t>(A.nonZeros());
+    s.p = const_cast<int*>(A.outerIndexPtr());
+    s.i = const_cast<int*>(A.innerIndexPtr());
+    s.x = const_cast<double*>(A.valuePtr());
+    s.stype = -1;  // symmetric, lower triangle used
+    s.itype = CHOLMOD_INT;
+    s.xtype = CHOLMOD_REAL;
+    s.dtype = CHOLMOD_DOUBLE;
+    s.sorted = 1;
+    s.packed = 1;
+    return s;
+  }
+  static cholmod_dense view(const Eigen::MatrixXd& B) {
+    cholmod_dense d{};
+    d.nrow = static_cast<size_t>(B.rows());
+    d.ncol = static_cast<size_t>(B.cols());
+    d.nzmax = d.nrow * d.ncol;
+    d.d = d.nrow;
+    d.x = const_cast<double*>(B.data());
+    d.xtype = CHOLMOD_REAL;
+    d.dtype = CHOLMOD_DOUBLE;
+    return d;
+  }
+
+  void run(int sys, const Eigen::MatrixXd& b, Eigen::MatrixXd& out, cholmod_dense** target) const {
+    cholmod_dense bv = view(b);
+    auto& c = const_cast<cholmod_common&>(common);
+    cholmod_solve2(sys, factor, &bv, nullptr, target, nullptr, &y, &e, &c);
+    out.resize(b.rows(), b.cols());
+    std::copy_n(static_cast<const double*>((*target)->x), out.size(), out.data());
+  }
+};
+
+SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
+SparseCholesky::~SparseCholesky() = default;
+SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
+SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
+
+Status SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
+  if (A.rows() != A.cols() || !A.isCompressed()) return makeError("sparse Cholesky: matrix must be square and compressed");
+  if (impl_->factor) cholmod_free_factor(&impl_->factor, &impl_->common);
+  cholmod_sparse a = Impl::view(A);
+  impl_->factor = cholmod_analyze(&a, &impl_->common);
+  if (!impl_->factor || impl_->common.status < CHOLMOD_OK)
+    return makeError("sparse Cholesky: symbolic analysis failed (CHOLMOD status " +
+                     std::to_string(impl_->common.status) + ")");
+  impl_->n = static_cast<int>(A.rows());
+  impl_->numeric = false;
+  return {};
+}
+
+Status SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+  if (!impl_->factor || A.rows() != impl_->n) return makeError("sparse Cholesky: factorize() before analyze()");
+  cholmod_sparse a = Impl::view(A);
+  cholmod_factorize(&a, impl_->factor, &impl_->common);
+  impl_->numeric = impl_->common.status == CHOLMOD_OK;
+  if (impl_->common.status == CHOLMOD_NOT_POSDEF)
+    return makeError("sparse Cholesky: the matrix is not positive definite (at column " +
+                     std::to_string(impl_->factor->minor) + "): check the fixed nodes and the regularisation");
+  if (!impl_->numeric)
+    return makeError("sparse Cholesky: numeric factorisation failed (CHOLMOD status " +
+                     std::to_string(impl_->common.status) + ")");
+  return {};
+}
+
+bool SparseCholesky::factorized() const { return impl_->numeric; }
+int SparseCholesky::size() const { return impl_->n; }
+
+void SparseCholesky::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
+  impl_->run(CHOLMOD_A, b, x, &impl_->x);
+}
+
+void SparseCholesky::solveHalf(const Eigen::MatrixXd& b, Eigen::MatrixXd& y) const {
+  Eigen::MatrixXd permuted;
+  impl_->run(CHOLMOD_P, b, permuted, &impl_->tmp);
+  impl_->run(CHOLMOD_L, permuted, y, &impl_->x);
+}
+
+void SparseCholesky::solveHalfBack(const Eigen::MatrixXd& y, Eigen::MatrixXd& x) const {
+  Eigen::MatrixXd z;
+  impl_->run(CHOLMOD_Lt, y, z, &impl_->tmp);
+  impl_->run(CHOLMOD_Pt, z, x, &impl_->x);
+}
+
+long SparseCholesky::factorNonZeros() const {
+  if (!impl_->factor) return 0;
+  if (impl_->factor->is_super) return static_cast<long>(impl_->factor->xsize);
+  return static_cast<long>(impl_->factor->nzmax);
+}
+
+}  // namespace needlesteer::engine
