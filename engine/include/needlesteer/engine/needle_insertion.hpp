@@ -1,0 +1,83 @@
+#pragma once
+// The needle–tissue interaction of paper §III-C-2 and §III-C-3.
+//  - Before puncture, H_φ: a unilateral contact with Coulomb friction (μ_s) between the needle tip and
+//    the closest point of the tissue surface. Puncture happens when the contact force exceeds p_f.
+//  - After puncture, H_ψ: sliding constraints along the inserted shaft, one every d_n, each embedded in
+//    a tetrahedron by barycentric coordinates, re-projected onto the current shaft every step, with an
+//    axial resistance μ_n ∈ [0, 1] and two bilateral lateral rows; removed on retraction.
+#include <vector>
+
+#include "needlesteer/engine/constraint_context.hpp"
+#include "needlesteer/engine/constraint_rows.hpp"
+#include "needlesteer/engine/mesh_queries.hpp"
+#include "needlesteer/engine/result.hpp"
+
+namespace needlesteer::engine {
+
+struct InsertionParameters {
+  double punctureForce = 0.02;    // p_f [N]
+  double surfaceFriction = 0.1;   // μ_s
+  double axialResistance = 0.1;   // μ_n ∈ [0, 1]
+  double spacing = 0.007;         // d_n [m]
+  double contactDistance = 1e-3;  // the tip–surface contact is active below this gap [m]
+  Status validate() const;
+};
+
+// Where a coupling point projects on the shaft: beam `beam`, parameter s ∈ [0, 1] along it.
+struct ShaftPoint {
+  int beam = 0;
+  double s = 0.0;
+  Vec3 position;
+  Vec3 tangent;
+};
+
+class NeedleInsertion {
+ public:
+  NeedleInsertion(std::vector<std::array<int, 4>> tets, std::vector<std::array<int, 3>> surface,
+                  InsertionParameters params)
+      : tets_(std::move(tets)), surface_(std::move(surface)), params_(params) {}
+
+  const InsertionParameters& parameters() const { return params_; }
+  void setParameters(const InsertionParameters& p) { params_ = p; }
+  bool punctured() const { return punctured_; }
+  const std::vector<EmbeddedPoint>& couplingPoints() const { return points_; }
+
+  // Writes the rows of this step: a contact block (before puncture, when the tip is near the surface)
+  // or one sliding block per coupling point.
+  void define(ConstraintRows& rows, const ConstraintContext& ctx);
+  // After the constraint solve and the corrective motion: detect puncture from the contact force,
+  // add a coupling point when the tip has advanced d_n past the last one, drop those the tip has
+  // retracted behind.
+  void update(const Eigen::VectorXd& lambda, const Eigen::Matrix3Xd& tissue, const CorotationalBeamModel& needle);
+  // Force of the tip contact in the last solve [N] (0 when inactive).
+  double contactForce() const { return contactForce_; }
+
+  struct State {
+    bool punctured = false;
+    std::vector<EmbeddedPoint> points;
+  };
+  State saveState() const { return {punctured_, points_}; }
+  void restoreState(const State& s) {
+    punctured_ = s.punctured;
+    points_ = s.points;
+  }
+
+  static ShaftPoint projectOnShaft(const CorotationalBeamModel& needle, const Vec3& p);
+
+ private:
+  void defineContact(ConstraintRows& rows, const ConstraintContext& ctx);
+  void defineSliding(ConstraintRows& rows, const ConstraintContext& ctx);
+  void addPointAt(const Vec3& p, const Eigen::Matrix3Xd& tissue);
+
+  std::vector<std::array<int, 4>> tets_;
+  std::vector<std::array<int, 3>> surface_;
+  InsertionParameters params_;
+  bool punctured_ = false;
+  std::vector<EmbeddedPoint> points_;
+  // Rows of this step.
+  int contactRow_ = -1;
+  SurfacePoint contact_;
+  double contactForce_ = 0.0;
+};
+
+}  // namespace needlesteer::engine

@@ -1,0 +1,35 @@
+#pragma once
+// The needle's linear system of one damped Newton step (paper eq. 11, 13, 16): A_n = M_n + R K Rᵀ,
+// M_n = k_n on the base node's six DoFs (the base is held by the robot through H_χ), solved directly
+// (the needle's matrix is block tridiagonal: a sparse LDLᵀ costs next to nothing).
+#include <Eigen/SparseCholesky>
+
+#include "needlesteer/engine/corotational_beam_model.hpp"
+
+namespace needlesteer::engine {
+
+class NeedleSystem {
+ public:
+  explicit NeedleSystem(CorotationalBeamModel model) : model_(std::move(model)) {}
+
+  CorotationalBeamModel& model() { return model_; }
+  const CorotationalBeamModel& model() const { return model_; }
+  int dofCount() const { return model_.dofCount(); }
+  void setRegularisation(double kn) { kn_ = kn; }
+  double regularisation() const { return kn_; }
+
+  // x_free = A_n⁻¹ (f_e + f_ext) (eq. 16 with λ = 0).
+  Status freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree);
+  // X = A_n⁻¹ B with the factorisation of the last free motion.
+  void solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const { x = ldlt_.solve(b); }
+
+ private:
+  CorotationalBeamModel model_;
+  double kn_ = 1.0;
+  std::vector<Eigen::Triplet<double>> triplets_;
+  Eigen::SparseMatrix<double> a_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+  bool analysed_ = false;
+};
+
+}  // namespace needlesteer::engine

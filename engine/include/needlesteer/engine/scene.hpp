@@ -1,0 +1,122 @@
+#pragma once
+// Scene: the forward simulation S(X, p_n, p_v, m) of the paper (§III): tissue, needle and the
+// constraints between them, advanced by one damped Newton step per call, in the five phases of §III-D.
+// Each phase is a public function so that the inverse loop (§IV, Algorithm 1) can reuse A, H, W and
+// the free motion and only re-solve the constraints.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "needlesteer/engine/constraint_rows.hpp"
+#include "needlesteer/engine/elastic_material.hpp"
+#include "needlesteer/engine/gauss_seidel_solver.hpp"
+#include "needlesteer/engine/needle_insertion.hpp"
+#include "needlesteer/engine/needle_properties.hpp"
+#include "needlesteer/engine/needle_system.hpp"
+#include "needlesteer/engine/observation_constraints.hpp"
+#include "needlesteer/engine/robot_base_constraint.hpp"
+#include "needlesteer/engine/tet_mesh.hpp"
+#include "needlesteer/engine/tissue_system.hpp"
+
+namespace needlesteer::engine {
+
+struct SceneDescription {
+  TetMesh mesh;
+  std::vector<ElasticMaterial> materials{{1300.0, 0.45}};  // per region
+  std::vector<int> fixedNodes;
+  NeedleProperties needle;
+  Pose needleBase;  // the needle lies along the local x axis of this pose
+  InsertionParameters insertion;
+  std::vector<EmbeddedPoint> markers;  // model points m̄ for the observation constraints
+  double needleRegularisation = 1e3;   // k_n [N/m, N·m/rad] on the base node (eq. 11)
+  double tissueRegularisation = 0.0;   // k_v [N/m] on the nodes of elements carrying a marker
+  double observationBindDistance = 0.02;  // ICP pairing radius [m]
+  GaussSeidelSettings solver{};
+};
+
+struct PhaseTimes {
+  double freeMotion = 0;       // FM [ms]
+  double constraintDefinition = 0;  // CD
+  double compliance = 0;       // CC
+  double constraintSolve = 0;  // SC
+  double correctiveMotion = 0;
+  double total() const { return freeMotion + constraintDefinition + compliance + constraintSolve + correctiveMotion; }
+};
+
+struct StepReport {
+  PhaseTimes times;
+  SolveReport solve;
+  int constraintRows = 0;
+  bool punctured = false;
+  int couplingPoints = 0;
+  double contactForce = 0;
+};
+
+struct SceneState {
+  Eigen::Matrix3Xd tissue;
+  BeamState needle;
+  NeedleInsertion::State insertion;
+  Pose robot;
+  Eigen::VectorXd lambda;
+};
+
+class Scene {
+ public:
+  static Result<Scene> create(SceneDescription description);
+
+  const TissueSystem& tissue() const { return *tissue_; }
+  const CorotationalBeamModel& needle() const { return needle_->model(); }
+  const NeedleInsertion& insertion() const { return *insertion_; }
+  const ObservationConstraints& observations() const { return *observations_; }
+  const Pose& robotPose() const { return base_.target(); }
+  void setRobotPose(const Pose& pose) { base_.setTarget(pose); }
+  void setObservations(std::vector<Vec3> markers) { observations_->setObservations(std::move(markers)); }
+  // Constant nodal loads: tissue 3 per node [N], needle 6 per node [N, N·m].
+  void setTissueLoads(Eigen::VectorXd f) { tissueLoad_ = std::move(f); }
+  void setNeedleLoads(Eigen::VectorXd f) { needleLoad_ = std::move(f); }
+
+  // One whole step: the five phases, with roll-back to the state before it on any failure.
+  Result<StepReport> step();
+
+  // The phases (§III-D), in order.
+  Status freeMotion();                 // 1. x_free = A⁻¹ b (eq. 16, 17)
+  void buildConstraintJacobian();      // 2. H and δ_free (eq. 12, §III-C)
+  Status computeCompliance();          // 3. W = H_n A_n⁻¹ H_nᵀ + H_v A_v⁻¹ H_vᵀ (eq. 19)
+  Result<SolveReport> solveConstraints(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda);  // 4. (eq. 20)
+  void correctiveMotion(const Eigen::VectorXd& lambda);  // 5. x = x_free + A⁻¹ Hᵀ λ
+
+  // Needle and tissue displacements of the corrective motion for a λ, without applying them.
+  void correctedIncrements(const Eigen::VectorXd& lambda, Eigen::VectorXd& needleDx, Eigen::VectorXd& tissueDx) const;
+
+  const ConstraintRows& rows() const { return rows_; }
+  const Eigen::MatrixXd& compliance() const { return solver_.compliance(); }
+  const Eigen::VectorXd& lambda() const { return lambda_; }
+  const Eigen::VectorXd& needleFree() const { return needleFree_; }
+  const Eigen::VectorXd& tissueFree() const { return tissueFree_; }
+  ConstraintContext context() const { return {tissue_->positions(), tissueFree_, needle_->model(), needleFree_}; }
+  int baseRow() const { return baseRow_; }
+
+  SceneState saveState() const;
+  Status restoreState(const SceneState& state);
+
+ private:
+  Scene() = default;
+
+  std::unique_ptr<TissueSystem> tissue_;
+  std::unique_ptr<NeedleSystem> needle_;
+  std::unique_ptr<NeedleInsertion> insertion_;
+  std::unique_ptr<ObservationConstraints> observations_;
+  RobotBaseConstraint base_;
+  double bindDistance_ = 0.02;
+  GaussSeidelSolver solver_;
+  ConstraintRows rows_;
+  int baseRow_ = 0;
+  Eigen::VectorXd tissueLoad_, needleLoad_;
+  Eigen::VectorXd tissueFree_, needleFree_;
+  Eigen::MatrixXd needleResponse_;  // A_n⁻¹ H_nᵀ
+  Eigen::MatrixXd tissueHalf_;      // L⁻¹ P H_vᵀ
+  Eigen::VectorXd lambda_;
+  PhaseTimes times_;
+};
+
+}  // namespace needlesteer::engine

@@ -1,0 +1,130 @@
+#include "needlesteer/engine/needle_insertion.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace needlesteer::engine {
+
+namespace {
+// Two unit vectors completing d into an orthonormal basis.
+std::pair<Vec3, Vec3> orthonormalPair(const Vec3& d) {
+  const Vec3 helper = std::abs(d.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 u = d.cross(helper).normalized();
+  return {u, d.cross(u)};
+}
+}  // namespace
+
+Status InsertionParameters::validate() const {
+  std::ostringstream s;
+  auto check = [&s](bool ok, const char* name, double v, const char* rule) {
+    if (!ok && s.tellp() == 0) s << "insertion parameter " << name << " = " << v << " " << rule;
+  };
+  check(std::isfinite(punctureForce) && punctureForce > 0, "puncture_force (p_f)", punctureForce, "must be > 0 N");
+  check(std::isfinite(surfaceFriction) && surfaceFriction >= 0, "surface_friction (mu_s)", surfaceFriction,
+        "must be >= 0");
+  check(std::isfinite(axialResistance) && axialResistance >= 0 && axialResistance <= 1, "mu_n", axialResistance,
+        "must be in [0, 1]");
+  check(std::isfinite(spacing) && spacing > 0, "d_n", spacing, "must be > 0 m");
+  check(std::isfinite(contactDistance) && contactDistance > 0, "contact_distance", contactDistance, "must be > 0 m");
+  if (s.tellp() != 0) return makeError(s.str());
+  return {};
+}
+
+ShaftPoint NeedleInsertion::projectOnShaft(const CorotationalBeamModel& needle, const Vec3& p) {
+  ShaftPoint best;
+  double bestDistance = std::numeric_limits<double>::infinity();
+  for (int e = 0; e < needle.nodeCount() - 1; ++e) {
+    const Vec3 a = needle.position(e), b = needle.position(e + 1);
+    const Vec3 ab = b - a;
+    const double s = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const Vec3 q = a + s * ab;
+    const double d = (p - q).squaredNorm();
+    if (d < bestDistance) {
+      bestDistance = d;
+      best = {e, s, q, ab.normalized()};
+    }
+  }
+  return best;
+}
+
+void NeedleInsertion::define(ConstraintRows& rows, const ConstraintContext& ctx) {
+  contactRow_ = -1;
+  if (punctured_) defineSliding(rows, ctx);
+  else defineContact(rows, ctx);
+}
+
+void NeedleInsertion::defineContact(ConstraintRows& rows, const ConstraintContext& ctx) {
+  const int tip = ctx.needle.nodeCount() - 1;
+  auto closest = closestSurfacePoint(surface_, ctx.tissue, ctx.needle.tipPosition());
+  if (!closest) return;
+  const Vec3 n = closest->normal;
+  const double gap = n.dot(ctx.needle.tipPosition() - closest->point);
+  if (gap > params_.contactDistance || gap < -params_.contactDistance) return;
+  contact_ = *closest;
+  const auto [t1, t2] = orthonormalPair(n);
+  contactRow_ = rows.beginBlock(ConstraintLaw::UnilateralFriction, 3, params_.surfaceFriction);
+  Vec3 surfaceFree = Vec3::Zero();
+  for (int k = 0; k < 3; ++k)
+    surfaceFree += contact_.weights[static_cast<size_t>(k)] * ctx.tissueFreePosition(contact_.nodes[static_cast<size_t>(k)]);
+  const Vec3 gapFree = ctx.needleFreePosition(tip) - surfaceFree;
+  const Vec3 dirs[3] = {n, t1, t2};
+  for (int r = 0; r < 3; ++r) {
+    rows.needleTranslation(contactRow_ + r, tip, dirs[r], 1.0);
+    rows.tissuePoint(contactRow_ + r, dirs[r], contact_.nodes.data(), contact_.weights.data(), 3, -1.0);
+    // The tangential rows measure the relative slip of this step (zero at its start).
+    rows.setDeltaFree(contactRow_ + r,
+                      r == 0 ? dirs[r].dot(gapFree)
+                             : dirs[r].dot(gapFree - (ctx.needle.tipPosition() - contact_.point)));
+  }
+}
+
+void NeedleInsertion::defineSliding(ConstraintRows& rows, const ConstraintContext& ctx) {
+  for (const EmbeddedPoint& point : points_) {
+    const Vec3 p = point.position(ctx.tissue);
+    const ShaftPoint sp = projectOnShaft(ctx.needle, p);
+    const auto [l1, l2] = orthonormalPair(sp.tangent);
+    const int first = rows.beginBlock(ConstraintLaw::Sliding, 3, params_.axialResistance);
+    Vec3 tissueFree = Vec3::Zero();
+    for (int k = 0; k < 4; ++k)
+      tissueFree += point.weights[static_cast<size_t>(k)] * ctx.tissueFreePosition(point.nodes[static_cast<size_t>(k)]);
+    const Vec3 needleFree =
+        (1.0 - sp.s) * ctx.needleFreePosition(sp.beam) + sp.s * ctx.needleFreePosition(sp.beam + 1);
+    const Vec3 dirs[3] = {sp.tangent, l1, l2};
+    for (int r = 0; r < 3; ++r) {
+      rows.needleTranslation(first + r, sp.beam, dirs[r], 1.0 - sp.s);
+      rows.needleTranslation(first + r, sp.beam + 1, dirs[r], sp.s);
+      rows.tissuePoint(first + r, dirs[r], point.nodes.data(), point.weights.data(), 4, -1.0);
+      rows.setDeltaFree(first + r, dirs[r].dot(needleFree - tissueFree));
+    }
+  }
+}
+
+void NeedleInsertion::addPointAt(const Vec3& p, const Eigen::Matrix3Xd& tissue) {
+  if (auto e = locatePoint(tets_, tissue, p, 1e-6)) points_.push_back(*e);
+}
+
+void NeedleInsertion::update(const Eigen::VectorXd& lambda, const Eigen::Matrix3Xd& tissue,
+                             const CorotationalBeamModel& needle) {
+  contactForce_ = contactRow_ >= 0 ? lambda[contactRow_] : 0.0;
+  const Vec3 tip = needle.tipPosition();
+  if (!punctured_) {
+    if (contactRow_ >= 0 && contactForce_ > params_.punctureForce) {
+      punctured_ = true;
+      points_.clear();
+      // The first coupling point: just inside the surface where the tip touches it.
+      const Vec3 entry = contact_.position(tissue) - 1e-6 * contact_.normal;
+      addPointAt(entry, tissue);
+    }
+    return;
+  }
+  // Retraction: drop the points the tip has moved back behind.
+  const Vec3 dir = needle.tipDirection();
+  while (!points_.empty() && dir.dot(points_.back().position(tissue) - tip) > 0.0) points_.pop_back();
+  if (points_.empty()) {
+    punctured_ = false;  // the needle has left the tissue
+    return;
+  }
+  if ((tip - points_.back().position(tissue)).norm() >= params_.spacing) addPointAt(tip, tissue);
+}
+
+}  // namespace needlesteer::engine

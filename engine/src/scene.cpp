@@ -1,0 +1,144 @@
+#include "needlesteer/engine/scene.hpp"
+
+#include <chrono>
+#include <sstream>
+
+namespace needlesteer::engine {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+}  // namespace
+
+Result<Scene> Scene::create(SceneDescription d) {
+  if (Status st = d.needle.validate(); !st) return makeError(st.error());
+  if (Status st = d.insertion.validate(); !st) return makeError(st.error());
+  auto field = CorotationalTetraForceField::create(d.mesh, d.materials);
+  if (!field) return makeError(field.error());
+  auto tissue = TissueSystem::create(std::move(*field), d.fixedNodes);
+  if (!tissue) return makeError(tissue.error());
+  auto needle = CorotationalBeamModel::create(d.needle, d.needleBase.position, d.needleBase.orientation);
+  if (!needle) return makeError(needle.error());
+  if (!std::isfinite(d.needleRegularisation) || d.needleRegularisation <= 0)
+    return makeError("needle_regularisation (k_n) must be > 0");
+  if (!std::isfinite(d.tissueRegularisation) || d.tissueRegularisation < 0)
+    return makeError("tissue_regularisation (k_v) must be >= 0");
+
+  Scene s;
+  s.tissue_ = std::make_unique<TissueSystem>(std::move(*tissue));
+  s.needle_ = std::make_unique<NeedleSystem>(std::move(*needle));
+  s.needle_->setRegularisation(d.needleRegularisation);
+  s.insertion_ = std::make_unique<NeedleInsertion>(d.mesh.tets, d.mesh.surfaceTriangles(), d.insertion);
+  s.observations_ = std::make_unique<ObservationConstraints>(std::move(d.markers));
+  if (d.tissueRegularisation > 0) s.tissue_->setRegularisation(s.observations_->carrierNodes(), d.tissueRegularisation);
+  s.base_.setTarget(d.needleBase);
+  s.bindDistance_ = d.observationBindDistance;
+  s.solver_.setSettings(d.solver);
+  return s;
+}
+
+Status Scene::freeMotion() {
+  if (Status st = tissue_->freeMotion(tissueLoad_, tissueFree_); !st) return st;
+  return needle_->freeMotion(needleLoad_, needleFree_);
+}
+
+void Scene::buildConstraintJacobian() {
+  rows_.clear();
+  const ConstraintContext ctx = context();
+  baseRow_ = base_.define(rows_, ctx);
+  insertion_->define(rows_, ctx);
+  observations_->bind(tissue_->positions(), bindDistance_);
+  observations_->define(rows_, tissue_->positions(), tissueFree_);
+}
+
+Status Scene::computeCompliance() {
+  const auto hn = rows_.needleJacobian(needle_->dofCount());
+  const auto hv = rows_.tissueJacobian(tissue_->dofCount());
+  const Eigen::MatrixXd hnT = Eigen::MatrixXd(hn.transpose());
+  needle_->solve(hnT, needleResponse_);
+  const Eigen::MatrixXd hvT = Eigen::MatrixXd(hv.transpose());
+  tissue_->halfSolve(hvT, tissueHalf_);
+  Eigen::MatrixXd w = hn * needleResponse_;
+  w.noalias() += tissueHalf_.transpose() * tissueHalf_;
+  return solver_.prepare(w, rows_.blocks());
+}
+
+Result<SolveReport> Scene::solveConstraints(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda) {
+  return solver_.solve(deltaFree, lambda);
+}
+
+void Scene::correctedIncrements(const Eigen::VectorXd& lambda, Eigen::VectorXd& needleDx,
+                                Eigen::VectorXd& tissueDx) const {
+  needleDx = needleFree_ + needleResponse_ * lambda;
+  Eigen::MatrixXd y = tissueHalf_ * lambda, x;
+  tissue_->halfBack(y, x);
+  tissueDx = tissueFree_ + x.col(0);
+}
+
+void Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
+  Eigen::VectorXd needleDx, tissueDx;
+  correctedIncrements(lambda, needleDx, tissueDx);
+  needle_->model().applyIncrement(needleDx);
+  tissue_->applyIncrement(tissueDx);
+}
+
+Result<StepReport> Scene::step() {
+  const SceneState before = saveState();
+  auto fail = [&](const std::string& why) -> Result<StepReport> {
+    (void)restoreState(before);
+    return makeError("simulation step rolled back: " + why);
+  };
+  StepReport report;
+  auto t0 = Clock::now();
+  if (Status st = freeMotion(); !st) return fail(st.error());
+  if (!tissueFree_.allFinite() || !needleFree_.allFinite()) return fail("the free motion is not finite");
+  report.times.freeMotion = msSince(t0);
+
+  t0 = Clock::now();
+  buildConstraintJacobian();
+  report.times.constraintDefinition = msSince(t0);
+
+  t0 = Clock::now();
+  if (Status st = computeCompliance(); !st) return fail(st.error());
+  report.times.compliance = msSince(t0);
+
+  t0 = Clock::now();
+  if (lambda_.size() != rows_.rows()) lambda_ = Eigen::VectorXd::Zero(rows_.rows());
+  auto solved = solveConstraints(rows_.deltaFreeVector(), lambda_);
+  if (!solved) return fail(solved.error());
+  report.solve = *solved;
+  report.times.constraintSolve = msSince(t0);
+
+  t0 = Clock::now();
+  correctiveMotion(lambda_);
+  if (!tissue_->positions().allFinite()) return fail("the tissue positions are not finite");
+  for (int i = 0; i < needle().nodeCount(); ++i)
+    if (!needle().position(i).allFinite()) return fail("the needle positions are not finite");
+  insertion_->update(lambda_, tissue_->positions(), needle_->model());
+  report.times.correctiveMotion = msSince(t0);
+
+  report.constraintRows = rows_.rows();
+  report.punctured = insertion_->punctured();
+  report.couplingPoints = static_cast<int>(insertion_->couplingPoints().size());
+  report.contactForce = insertion_->contactForce();
+  times_ = report.times;
+  return report;
+}
+
+SceneState Scene::saveState() const {
+  return {tissue_->positions(), needle_->model().saveState(), insertion_->saveState(), base_.target(), lambda_};
+}
+
+Status Scene::restoreState(const SceneState& s) {
+  if (s.tissue.cols() != tissue_->nodeCount()) return makeError("scene state: tissue node count differs");
+  if (Status st = needle_->model().restoreState(s.needle); !st) return st;
+  tissue_->setPositions(s.tissue);
+  insertion_->restoreState(s.insertion);
+  base_.setTarget(s.robot);
+  lambda_ = s.lambda;
+  return {};
+}
+
+}  // namespace needlesteer::engine
