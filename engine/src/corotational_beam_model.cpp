@@ -271,7 +271,11 @@ Status CorotationalBeamModel::restoreState(const BeamState& state) {
     }
   }
   positions_ = state.positions;
-  for (std::size_t i = 0; i < orientations_.size(); ++i) orientations_[i] = state.orientations[i].normalized();
+  // A saved state is restored bit for bit (replay must be exact); only a foreign one is renormalised.
+  for (std::size_t i = 0; i < orientations_.size(); ++i) {
+    const Quat& q = state.orientations[i];
+    orientations_[i] = std::abs(q.norm() - 1.0) < 1e-12 ? q : q.normalized();
+  }
   return Status::success();
 }
 

@@ -186,6 +186,21 @@ void CorotationalTetraForceField::updateRotations(const Positions& x) {
   }
 }
 
+std::vector<Mat3> CorotationalTetraForceField::rotations() const {
+  std::vector<Mat3> r;
+  r.reserve(elements_.size());
+  for (const auto& el : elements_) r.push_back(el.rotation);
+  return r;
+}
+
+Status CorotationalTetraForceField::setRotations(const std::vector<Mat3>& rotations) {
+  if (rotations.size() != elements_.size())
+    return makeError("tissue state: " + std::to_string(rotations.size()) + " rotations for " +
+                     std::to_string(elements_.size()) + " elements");
+  for (size_t e = 0; e < elements_.size(); ++e) elements_[e].rotation = rotations[e];
+  return {};
+}
+
 void CorotationalTetraForceField::addForce(const Positions& x, Eigen::Ref<Eigen::VectorXd> f) const {
   assert(x.cols() == nodeCount() && f.size() == dofCount());
   // K0 (R^T x_e - x0_e) = V B^T D B u = V sigma grad N_a per node: the same product as eq. (4) without

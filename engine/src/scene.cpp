@@ -128,12 +128,13 @@ Result<StepReport> Scene::step() {
 }
 
 SceneState Scene::saveState() const {
-  return {tissue_->positions(), needle_->model().saveState(), insertion_->saveState(), base_.target(), lambda_};
+  return {tissue_->positions(), tissue_->rotations(), needle_->model().saveState(), insertion_->saveState(), base_.target(), lambda_};
 }
 
 Status Scene::restoreState(const SceneState& s) {
   if (s.tissue.cols() != tissue_->nodeCount()) return makeError("scene state: tissue node count differs");
   if (Status st = needle_->model().restoreState(s.needle); !st) return st;
+  if (Status st = tissue_->setRotations(s.tissueRotations); !st) return st;
   tissue_->setPositions(s.tissue);
   insertion_->restoreState(s.insertion);
   base_.setTarget(s.robot);

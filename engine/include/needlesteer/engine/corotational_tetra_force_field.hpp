@@ -43,6 +43,10 @@ class CorotationalTetraForceField {
   // Polar rotation of every element at the current positions (eq. 3). Allocation-free. An element
   // with non-finite positions keeps its previous rotation.
   void updateRotations(const Positions& x);
+  // The rotations are part of the simulation state: updateRotations() warm-starts from them, so a
+  // restored scene must restore them too to replay bit for bit.
+  std::vector<Mat3> rotations() const;
+  Status setRotations(const std::vector<Mat3>& rotations);
 
   // f += restoring elastic force -R K0 (R^T x_e - x0_e) per element, with the stored rotations (eq. 4).
   void addForce(const Positions& x, Eigen::Ref<Eigen::VectorXd> f) const;

@@ -54,6 +54,7 @@ struct StepReport {
 
 struct SceneState {
   Eigen::Matrix3Xd tissue;
+  std::vector<Mat3> tissueRotations;
   BeamState needle;
   NeedleInsertion::State insertion;
   Pose robot;
