@@ -35,6 +35,7 @@ Result<Scene> Scene::create(SceneDescription d) {
   if (d.tissueRegularisation > 0) s.tissue_->setRegularisation(s.observations_->carrierNodes(), d.tissueRegularisation);
   s.base_.setTarget(d.needleBase);
   s.bindDistance_ = d.observationBindDistance;
+  s.tissue_->setMode(d.tissueSolver);
   s.solver_.setSettings(d.solver);
   return s;
 }
@@ -58,10 +59,9 @@ Status Scene::computeCompliance() {
   const auto hv = rows_.tissueJacobian(tissue_->dofCount());
   const Eigen::MatrixXd hnT = Eigen::MatrixXd(hn.transpose());
   needle_->solve(hnT, needleResponse_);
-  const Eigen::MatrixXd hvT = Eigen::MatrixXd(hv.transpose());
-  tissue_->halfSolve(hvT, tissueHalf_);
-  Eigen::MatrixXd w = hn * needleResponse_;
-  w.noalias() += tissueHalf_.transpose() * tissueHalf_;
+  Eigen::MatrixXd w = hn * needleResponse_, wv;
+  tissue_->compliance(hv, wv);
+  w += wv;
   return solver_.prepare(w, rows_.blocks());
 }
 
@@ -72,9 +72,8 @@ Result<SolveReport> Scene::solveConstraints(const Eigen::VectorXd& deltaFree, Ei
 void Scene::correctedIncrements(const Eigen::VectorXd& lambda, Eigen::VectorXd& needleDx,
                                 Eigen::VectorXd& tissueDx) const {
   needleDx = needleFree_ + needleResponse_ * lambda;
-  Eigen::MatrixXd y = tissueHalf_ * lambda, x;
-  tissue_->halfBack(y, x);
-  tissueDx = tissueFree_ + x.col(0);
+  tissue_->response(lambda, tissueDx);
+  tissueDx += tissueFree_;
 }
 
 void Scene::correctiveMotion(const Eigen::VectorXd& lambda) {

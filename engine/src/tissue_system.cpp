@@ -1,5 +1,6 @@
 #include "needlesteer/engine/tissue_system.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace needlesteer::engine {
@@ -31,15 +32,25 @@ TissueSystem::TissueSystem(CorotationalTetraForceField field, std::vector<char> 
       else if (fixed_[static_cast<size_t>(row / 3)] || fixed_[static_cast<size_t>(col / 3)]) fixedEntries_.push_back(k);
     }
   }
+  nodeElements_.resize(static_cast<size_t>(n));
+  const auto& tets = field_.restMesh().tets;
+  for (size_t e = 0; e < tets.size(); ++e)
+    for (int node : tets[e]) nodeElements_[static_cast<size_t>(node)].emplace_back(int(e), field_.restVolume(int(e)));
+  nodal_.assign(static_cast<size_t>(n), Mat3::Identity());
 }
 
 void TissueSystem::setRegularisation(const std::vector<int>& nodes, double kv) {
   regularisation_.setZero();
   for (int n : nodes) regularisation_.segment<3>(3 * n).setConstant(kv);
+  restFactorised_ = false;
 }
 
-Status TissueSystem::freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree) {
-  field_.updateRotations(x_);
+void TissueSystem::setMode(TissueSolverMode mode) {
+  mode_ = mode;
+  restFactorised_ = false;
+}
+
+Status TissueSystem::assembleAndFactorise() {
   if (Status st = field_.assembleInto(a_); !st) return st;
   double* values = a_.valuePtr();
   for (int d = 0; d < dofCount(); ++d) values[diagonalIndex_[static_cast<size_t>(d)]] += regularisation_[d];
@@ -53,23 +64,141 @@ Status TissueSystem::freeMotion(const Eigen::VectorXd& externalForce, Eigen::Vec
     analysed_ = true;
   }
   if (Status st = chol_.factorize(a_); !st) return makeError("tissue: " + st.error());
+  return {};
+}
 
+void TissueSystem::updateNodalRotations() {
+  // R̄ of a node: the volume-weighted mean of its elements' rotations, as a unit quaternion.
+  std::vector<Quat> q(static_cast<size_t>(field_.elementCount()));
+  for (int e = 0; e < field_.elementCount(); ++e) q[static_cast<size_t>(e)] = Quat(field_.rotation(e));
+  for (int n = 0; n < nodeCount(); ++n) {
+    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    const auto& list = nodeElements_[static_cast<size_t>(n)];
+    const Eigen::Vector4d ref = q[static_cast<size_t>(list.front().first)].coeffs();
+    for (const auto& [e, volume] : list) {
+      const Eigen::Vector4d c = q[static_cast<size_t>(e)].coeffs();
+      sum += (c.dot(ref) < 0 ? -volume : volume) * c;  // q and −q are the same rotation
+    }
+    nodal_[static_cast<size_t>(n)] = Quat(sum.normalized()).toRotationMatrix();
+  }
+}
+
+Status TissueSystem::freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree) {
+  if (mode_ == TissueSolverMode::warped && !restFactorised_) {
+    // A₀ at rest: the stored rotations are replaced by the identity for the assembly only.
+    const std::vector<Mat3> current = field_.rotations();
+    if (Status st = field_.setRotations(std::vector<Mat3>(current.size(), Mat3::Identity())); !st) return st;
+    Status st = assembleAndFactorise();
+    (void)field_.setRotations(current);
+    if (!st) return st;
+    restSlot_.clear();
+    slots_ = 0;
+    restFactorised_ = true;
+  }
+  field_.updateRotations(x_);
+  if (mode_ == TissueSolverMode::exact) {
+    if (Status st = assembleAndFactorise(); !st) return st;
+  } else {
+    updateNodalRotations();
+  }
   Eigen::VectorXd b = externalForce.size() == dofCount() ? externalForce : Eigen::VectorXd::Zero(dofCount());
   field_.addForce(x_, b);
   for (int node = 0; node < nodeCount(); ++node)
     if (fixed_[static_cast<size_t>(node)]) b.segment<3>(3 * node).setZero();
   Eigen::MatrixXd x;
-  chol_.solve(b, x);
-  xFree = x.col(0);
+  if (mode_ == TissueSolverMode::exact) {
+    chol_.solve(b, x);
+    xFree = x.col(0);
+  } else {
+    chol_.solve(rotateToRest(b), x);
+    xFree = x.col(0);
+    rotateFromRest(xFree);
+  }
   return {};
 }
 
-void TissueSystem::halfSolve(const Eigen::MatrixXd& hvTransposed, Eigen::MatrixXd& y) const {
-  // A fixed node has no compliance: a constraint touching it must not see the identity put on its rows.
-  Eigen::MatrixXd h = hvTransposed;
-  for (int node = 0; node < nodeCount(); ++node)
-    if (fixed_[static_cast<size_t>(node)]) h.middleRows<3>(3 * node).setZero();
-  chol_.solveHalf(h, y);
+Eigen::VectorXd TissueSystem::rotateToRest(const Eigen::VectorXd& v) const {
+  Eigen::VectorXd r(v.size());
+  for (int n = 0; n < nodeCount(); ++n) r.segment<3>(3 * n) = nodal_[static_cast<size_t>(n)].transpose() * v.segment<3>(3 * n);
+  return r;
+}
+
+void TissueSystem::rotateFromRest(Eigen::VectorXd& v) const {
+  for (int n = 0; n < nodeCount(); ++n) v.segment<3>(3 * n) = nodal_[static_cast<size_t>(n)] * v.segment<3>(3 * n).eval();
+}
+
+void TissueSystem::ensureRestColumns(const std::vector<int>& nodes) {
+  std::vector<int> missing;
+  for (int n : nodes)
+    if (!restSlot_.count(n)) missing.push_back(n);
+  if (missing.empty()) return;
+  if (restColumns_.cols() < 3 * (slots_ + int(missing.size()))) {
+    Eigen::MatrixXd grown(dofCount(), std::max<Eigen::Index>(3 * (slots_ + int(missing.size())), 2 * restColumns_.cols()));
+    grown.leftCols(3 * slots_) = restColumns_.leftCols(3 * slots_);
+    restColumns_.swap(grown);
+  }
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(dofCount(), 3 * Eigen::Index(missing.size())), x;
+  for (size_t k = 0; k < missing.size(); ++k)
+    if (!fixed_[static_cast<size_t>(missing[k])])
+      for (int c = 0; c < 3; ++c) e(3 * missing[k] + c, 3 * Eigen::Index(k) + c) = 1.0;
+  chol_.solve(e, x);
+  for (size_t k = 0; k < missing.size(); ++k) {
+    restColumns_.middleCols<3>(3 * slots_) = x.middleCols<3>(3 * Eigen::Index(k));
+    restSlot_[missing[k]] = slots_++;
+  }
+}
+
+void TissueSystem::compliance(const RowMatrix& hv, Eigen::MatrixXd& wv) {
+  if (mode_ == TissueSolverMode::exact) {
+    // A fixed node has no compliance: a constraint touching it must not see the identity on its rows.
+    Eigen::MatrixXd h = Eigen::MatrixXd(hv.transpose());
+    for (int node = 0; node < nodeCount(); ++node)
+      if (fixed_[static_cast<size_t>(node)]) h.middleRows<3>(3 * node).setZero();
+    chol_.solveHalf(h, half_);
+    wv.noalias() = half_.transpose() * half_;
+    return;
+  }
+  // Warped: W_v = (H_v R̄) A₀⁻¹ (H_v R̄)ᵀ restricted to the nodes H_v touches.
+  activeNodes_.clear();
+  for (int k = 0; k < hv.nonZeros(); ++k) activeNodes_.push_back(hv.innerIndexPtr()[k] / 3);
+  std::sort(activeNodes_.begin(), activeNodes_.end());
+  activeNodes_.erase(std::unique(activeNodes_.begin(), activeNodes_.end()), activeNodes_.end());
+  ensureRestColumns(activeNodes_);
+  const Eigen::Index m = Eigen::Index(activeNodes_.size());
+  triplets_.clear();
+  for (int r = 0; r < hv.outerSize(); ++r)
+    for (RowMatrix::InnerIterator it(hv, r); it; ++it) {
+      const int node = int(it.col()) / 3, c = int(it.col()) % 3;
+      const int a = int(std::lower_bound(activeNodes_.begin(), activeNodes_.end(), node) - activeNodes_.begin());
+      // (h R̄)_a = h_a R̄_a: row c of R̄_a scaled by the coefficient.
+      for (int k = 0; k < 3; ++k)
+        triplets_.emplace_back(r, 3 * a + k, it.value() * nodal_[static_cast<size_t>(node)](c, k));
+    }
+  activeH_.resize(hv.rows(), 3 * m);
+  activeH_.setFromTriplets(triplets_.begin(), triplets_.end());
+  restActive_.resize(3 * m, 3 * m);  // A₀⁻¹ on the active DoFs
+  for (Eigen::Index a = 0; a < m; ++a) {
+    const int slot = restSlot_.at(activeNodes_[size_t(a)]);
+    for (Eigen::Index b = 0; b < m; ++b)
+      restActive_.block<3, 3>(3 * b, 3 * a) = restColumns_.block<3, 3>(3 * activeNodes_[size_t(b)], 3 * slot);
+  }
+  // H̃ has at most 12 entries a row: both products below are sparse × dense.
+  const Eigen::MatrixXd t = restActive_ * activeH_.transpose();
+  wv.noalias() = activeH_ * t;
+}
+
+void TissueSystem::response(const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) const {
+  if (mode_ == TissueSolverMode::exact) {
+    Eigen::MatrixXd y = half_ * lambda, x;
+    chol_.solveHalfBack(y, x);
+    dx = x.col(0);
+    return;
+  }
+  const Eigen::VectorXd g = activeH_.transpose() * lambda;  // R̄ᵀ H_vᵀ λ on the active DoFs
+  dx.setZero(dofCount());
+  for (size_t a = 0; a < activeNodes_.size(); ++a)
+    dx.noalias() += restColumns_.middleCols<3>(3 * restSlot_.at(activeNodes_[a])) * g.segment<3>(3 * Eigen::Index(a));
+  rotateFromRest(dx);
 }
 
 void TissueSystem::applyIncrement(const Eigen::VectorXd& dx) {

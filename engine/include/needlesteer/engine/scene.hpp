@@ -32,6 +32,10 @@ struct SceneDescription {
   double tissueRegularisation = 0.0;   // k_v [N/m] on the nodes of elements carrying a marker
   double observationBindDistance = 0.02;  // ICP pairing radius [m]
   GaussSeidelSettings solver{};
+  // exact is the reference and the default. warped is ~8x faster per step; on the paper's scene the
+  // needle stays within 0.025 mm of exact but tissue points lag by up to 0.12 mm under 10 mm of
+  // deformation (tests/engine/scene_modes_slowtest.cpp), over the 0.05 mm budget for a default.
+  TissueSolverMode tissueSolver = TissueSolverMode::exact;
 };
 
 struct PhaseTimes {
@@ -115,7 +119,6 @@ class Scene {
   Eigen::VectorXd tissueLoad_, needleLoad_;
   Eigen::VectorXd tissueFree_, needleFree_;
   Eigen::MatrixXd needleResponse_;  // A_n⁻¹ H_nᵀ
-  Eigen::MatrixXd tissueHalf_;      // L⁻¹ P H_vᵀ
   Eigen::VectorXd lambda_;
   PhaseTimes times_;
 };

@@ -1,7 +1,17 @@
 #pragma once
 // The tissue's linear system of one damped Newton step (paper eq. 11, 14, 17):
-// A_v = M_v + R K Rᵀ, with the Dirichlet nodes eliminated, factorised by CHOLMOD.
+// A_v = M_v + R K Rᵀ, Dirichlet nodes eliminated, and the two operations the constraint pipeline
+// needs from A_v⁻¹: the compliance W_v = H_v A_v⁻¹ H_vᵀ (eq. 19) and the response A_v⁻¹ H_vᵀ λ
+// (eq. 17). Two ways to apply A_v⁻¹:
+//  - exact: A_v is assembled and factorised by CHOLMOD every step; W_v = YᵀY with Y = L⁻¹ P H_vᵀ.
+//  - warped: A_v ≈ R̄ A₀ R̄ᵀ with A₀ the rest matrix, factorised once, and R̄ the nodal rotations
+//    (Saupin's compliance warping; SOFA's WarpPreconditioner). A_v⁻¹ ≈ R̄ A₀⁻¹ R̄ᵀ, and the columns of
+//    A₀⁻¹ of the constrained nodes are computed once and cached, so W_v and the response cost a few
+//    small dense products. Each step stays an (inexact) Newton step on the exact forces, so the
+//    static solution is the same; only the path towards it differs.
 #include <Eigen/SparseCore>
+#include <algorithm>
+#include <unordered_map>
 #include <vector>
 
 #include "needlesteer/engine/corotational_tetra_force_field.hpp"
@@ -10,8 +20,11 @@
 
 namespace needlesteer::engine {
 
+enum class TissueSolverMode { exact, warped };
+
 class TissueSystem {
  public:
+  using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
   static Result<TissueSystem> create(CorotationalTetraForceField field, std::vector<int> fixedNodes);
 
   int nodeCount() const { return field_.nodeCount(); }
@@ -24,19 +37,26 @@ class TissueSystem {
   bool isFixed(int node) const { return fixed_[static_cast<size_t>(node)] != 0; }
   // The regularisation M_v of eq. 11: k_v on the DoFs of the given nodes (0 elsewhere).
   void setRegularisation(const std::vector<int>& nodes, double kv);
+  void setMode(TissueSolverMode mode);
+  TissueSolverMode mode() const { return mode_; }
 
-  // Free motion (eq. 17 with λ = 0): rotations, A_v, its factorisation, x_free = A_v⁻¹ (f_e + f_ext).
+  // Free motion (eq. 17 with λ = 0): rotations, then x_free = A_v⁻¹ (f_e + f_ext).
   Status freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree);
-  // Y = L⁻¹ P H_vᵀ, so that H_v A_v⁻¹ H_vᵀ = YᵀY (eq. 19) and A_v⁻¹ H_vᵀ λ = halfBack(Y λ).
-  void halfSolve(const Eigen::MatrixXd& hvTransposed, Eigen::MatrixXd& y) const;
-  void halfBack(const Eigen::MatrixXd& y, Eigen::MatrixXd& x) const { chol_.solveHalfBack(y, x); }
-  void solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const { chol_.solve(b, x); }
+  // W_v = H_v A_v⁻¹ H_vᵀ for this step's H_v (rows × 3N); keeps what response() needs.
+  void compliance(const RowMatrix& hv, Eigen::MatrixXd& wv);
+  // dx = A_v⁻¹ H_vᵀ λ with the H_v of the last compliance().
+  void response(const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) const;
   // x ← x + dx (fixed nodes never move).
   void applyIncrement(const Eigen::VectorXd& dx);
   long factorNonZeros() const { return chol_.factorNonZeros(); }
 
  private:
   TissueSystem(CorotationalTetraForceField field, std::vector<char> fixed);
+  Status assembleAndFactorise();
+  void updateNodalRotations();
+  void ensureRestColumns(const std::vector<int>& nodes);
+  Eigen::VectorXd rotateToRest(const Eigen::VectorXd& v) const;    // R̄ᵀ v
+  void rotateFromRest(Eigen::VectorXd& v) const;                   // v ← R̄ v
 
   CorotationalTetraForceField field_;
   Eigen::Matrix3Xd x_;
@@ -47,6 +67,21 @@ class TissueSystem {
   std::vector<int> fixedEntries_;    // off-diagonal entries on a fixed row or column
   SparseCholesky chol_;
   bool analysed_ = false;
+  TissueSolverMode mode_ = TissueSolverMode::exact;
+  bool restFactorised_ = false;
+
+  // Exact mode: Y = L⁻¹ P H_vᵀ of the last compliance().
+  Eigen::MatrixXd half_;
+  // Warped mode.
+  std::vector<std::vector<std::pair<int, double>>> nodeElements_;  // per node: (element, volume)
+  std::vector<Mat3> nodal_;                 // R̄ per node
+  std::unordered_map<int, int> restSlot_;   // node → its 3 columns in restColumns_
+  Eigen::MatrixXd restColumns_;             // A₀⁻¹ e_{3n+c} of the cached nodes (3N × 3·slots)
+  int slots_ = 0;
+  std::vector<int> activeNodes_;            // nodes touched by the last H_v
+  RowMatrix activeH_;                       // H̃ = H_v R̄ on the active nodes' DoFs: rows × 3·active
+  Eigen::MatrixXd restActive_;              // A₀⁻¹ restricted to the active DoFs
+  std::vector<Eigen::Triplet<double>> triplets_;
 };
 
 }  // namespace needlesteer::engine
