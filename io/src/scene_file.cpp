@@ -1,0 +1,1176 @@
+#include "needlesteer/io/scene_file.hpp"
+
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkIdList.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <unordered_map>
+
+#include "needlesteer/engine/mesh_queries.hpp"
+#include "needlesteer/engine/paper_scene.hpp"
+
+namespace needlesteer::io {
+
+namespace {
+
+using engine::makeError;
+using engine::Quat;
+using engine::Result;
+using engine::Status;
+using engine::TetMesh;
+using engine::Vec3;
+using json = nlohmann::json;
+
+// ---------------------------------------------------------------------------------------------------
+// Errors inside the parser are thrown as BadValue and turned into a Result at the API boundary.
+
+struct BadValue {
+  std::string path;  // JSON pointer, "" for the document
+  std::string message;
+};
+
+[[noreturn]] void fail(const std::string& path, const std::string& message) { throw BadValue{path, message}; }
+
+std::string formatNumber(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+// What a value is, for "got ..." in messages.
+std::string describe(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::boolean: return j.get<bool>() ? "true" : "false";
+    case json::value_t::string: return "string " + j.dump();
+    case json::value_t::array: return "an array";
+    case json::value_t::object: return "an object";
+    case json::value_t::number_float: return formatNumber(j.get<double>());
+    default: return j.dump();
+  }
+}
+
+std::string pointerToken(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
+
+std::string child(const std::string& path, const std::string& key) { return path + "/" + pointerToken(key); }
+std::string child(const std::string& path, size_t index) { return path + "/" + std::to_string(index); }
+
+// Levenshtein distance, for "did you mean" on a mistyped key.
+size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// An object whose keys must all be in `allowed`: a typo is an error, not a silently ignored key.
+class Object {
+ public:
+  Object(const json& j, std::string path, std::initializer_list<const char*> allowed) : j_(j), path_(std::move(path)) {
+    if (!j.is_object()) fail(path_, "must be an object, got " + describe(j));
+    for (const auto& [key, value] : j.items()) {
+      bool known = false;
+      for (const char* a : allowed) known = known || key == a;
+      if (!known) {
+        std::string list, closest;
+        size_t best = 3;  // suggest a key at most two edits away
+        for (const char* a : allowed) {
+          list += std::string(list.empty() ? "" : ", ") + a;
+          if (const size_t d = editDistance(key, a); d < best) {
+            best = d;
+            closest = a;
+          }
+        }
+        const std::string hint = closest.empty() ? "" : "did you mean \"" + closest + "\"? ";
+        fail(child(path_, key), "unknown key (" + hint + "allowed here: " + list + ")");
+      }
+    }
+  }
+  bool has(const char* key) const { return j_.contains(key); }
+  const json& operator[](const char* key) const { return j_.at(key); }
+  std::string path(const char* key) const { return child(path_, key); }
+  const std::string& path() const { return path_; }
+
+ private:
+  const json& j_;
+  std::string path_;
+};
+
+double number(const json& j, const std::string& path) {
+  if (!j.is_number()) fail(path, "must be a number, got " + describe(j));
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) fail(path, "must be a finite number, got " + formatNumber(v));
+  return v;
+}
+
+enum class Bound { Positive, NonNegative, Any };
+
+double number(const json& j, const std::string& path, Bound bound) {
+  const double v = number(j, path);
+  if (bound == Bound::Positive && !(v > 0)) fail(path, "must be > 0, got " + formatNumber(v));
+  if (bound == Bound::NonNegative && !(v >= 0)) fail(path, "must be >= 0, got " + formatNumber(v));
+  return v;
+}
+
+double optionalNumber(const Object& o, const char* key, double fallback, Bound bound) {
+  return o.has(key) ? number(o[key], o.path(key), bound) : fallback;
+}
+
+int integer(const json& j, const std::string& path, int min) {
+  if (!j.is_number_integer()) fail(path, "must be an integer, got " + describe(j));
+  if (j.is_number_unsigned() && j.get<unsigned long long>() > static_cast<unsigned long long>(INT32_MAX))
+    fail(path, "is too large, got " + j.dump());
+  const auto v = j.get<long long>();
+  if (v < min) fail(path, "must be >= " + std::to_string(min) + ", got " + std::to_string(v));
+  if (v > INT32_MAX) fail(path, "is too large, got " + std::to_string(v));
+  return static_cast<int>(v);
+}
+
+int indexIn(const json& j, const std::string& path, int count, const std::string& what) {
+  const int i = integer(j, path, 0);
+  if (i >= count)
+    fail(path, what + " " + std::to_string(i) + " is out of range [0, " + std::to_string(count) + ")");
+  return i;
+}
+
+bool boolean(const json& j, const std::string& path) {
+  if (!j.is_boolean()) fail(path, "must be true or false, got " + describe(j));
+  return j.get<bool>();
+}
+
+const json& array(const json& j, const std::string& path) {
+  if (!j.is_array()) fail(path, "must be an array, got " + describe(j));
+  return j;
+}
+
+Vec3 vec3(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != 3) fail(path, "must be an array of 3 numbers, got " + describe(j));
+  return {number(j[0], child(path, 0)), number(j[1], child(path, 1)), number(j[2], child(path, 2))};
+}
+
+Vec3 direction(const json& j, const std::string& path) {
+  const Vec3 d = vec3(j, path);
+  if (!(d.norm() > 1e-12)) fail(path, "must be a non-zero direction");
+  return d.normalized();
+}
+
+// [w, x, y, z], normalised; a norm far from 1 is a mistake rather than rounding.
+Quat quaternion(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != 4) fail(path, "must be a quaternion [w, x, y, z], got " + describe(j));
+  Quat q(number(j[0], child(path, 0)), number(j[1], child(path, 1)), number(j[2], child(path, 2)),
+         number(j[3], child(path, 3)));
+  if (std::abs(q.norm() - 1.0) > 1e-3) fail(path, "must be a unit quaternion, its norm is " + formatNumber(q.norm()));
+  return q.normalized();
+}
+
+// The rotation that takes the local x axis (the needle's) onto d.
+Quat alongDirection(const Vec3& d) { return Quat::FromTwoVectors(Vec3::UnitX(), d).normalized(); }
+
+// "orientation" or "direction" of an object, else `fallback`.
+Quat orientationOf(const Object& o, const Quat& fallback) {
+  if (o.has("orientation") && o.has("direction"))
+    fail(o.path("direction"), "give either \"orientation\" or \"direction\", not both");
+  if (o.has("orientation")) return quaternion(o["orientation"], o.path("orientation"));
+  if (o.has("direction")) return alongDirection(direction(o["direction"], o.path("direction")));
+  return fallback;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Mesh files.
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+Result<std::string> readText(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return makeError(path + ": no such file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return makeError(path + ": cannot be opened");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) return makeError(path + ": read error");
+  return s.str();
+}
+
+// Element tags in increasing order become regions 0, 1, ...; a single tag means no region list.
+std::vector<int> rankRegions(const std::vector<long long>& tags) {
+  std::set<long long> distinct(tags.begin(), tags.end());
+  if (distinct.size() <= 1) return {};
+  std::map<long long, int> rank;
+  for (long long t : distinct) rank.emplace(t, static_cast<int>(rank.size()));
+  std::vector<int> regions;
+  regions.reserve(tags.size());
+  for (long long t : tags) regions.push_back(rank[t]);
+  return regions;
+}
+
+Status finishMesh(TetMesh& mesh, const std::string& path, double scale) {
+  if (!std::isfinite(scale) || !(scale > 0)) return makeError(path + ": scale must be > 0, got " + formatNumber(scale));
+  for (Vec3& p : mesh.nodes) p *= scale;
+  if (Status st = mesh.validate(); !st) return makeError(path + ": " + st.error());
+  return {};
+}
+
+// Gmsh's ASCII format, read line by line (Gmsh writes one record per line).
+class GmshReader {
+ public:
+  GmshReader(const std::string& path, const std::string& text) : path_(path) {
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      lines_.push_back(line);
+    }
+  }
+
+  Result<TetMesh> read() {
+    try {
+      parse();
+    } catch (const BadValue& e) {
+      return makeError(path_ + ": " + e.message);
+    }
+    if (!sawNodes_) return makeError(path_ + ": no $Nodes section");
+    if (!sawElements_) return makeError(path_ + ": no $Elements section");
+    if (mesh_.tets.empty()) return makeError(path_ + ": the file has no 4-node tetrahedron");
+    mesh_.regions = rankRegions(tags_);
+    return std::move(mesh_);
+  }
+
+ private:
+  [[noreturn]] void bad(const std::string& why) const { fail("", "line " + std::to_string(line_) + ": " + why); }
+
+  // The tokens of the next line; fails at the end of the file.
+  std::vector<std::string> next(const char* expected) {
+    if (line_ >= lines_.size()) fail("", "unexpected end of file, expected " + std::string(expected));
+    std::istringstream in(lines_[line_++]);
+    std::vector<std::string> tokens;
+    for (std::string t; in >> t;) tokens.push_back(t);
+    return tokens;
+  }
+
+  long long toInteger(const std::string& s, const char* what) const {
+    try {
+      size_t used = 0;
+      const long long v = std::stoll(s, &used);
+      if (used == s.size()) return v;
+    } catch (const std::exception&) {
+    }
+    bad(std::string("expected ") + what + ", got '" + s + "'");
+  }
+
+  double toDouble(const std::string& s, const char* what) const {
+    try {
+      size_t used = 0;
+      const double v = std::stod(s, &used);
+      if (used == s.size() && std::isfinite(v)) return v;
+    } catch (const std::exception&) {
+    }
+    bad(std::string("expected ") + what + ", got '" + s + "'");
+  }
+
+  void need(const std::vector<std::string>& t, size_t n, const char* what) const {
+    if (t.size() < n) bad(std::string("expected ") + what);
+  }
+
+  void parse() {
+    while (line_ < lines_.size()) {
+      auto t = next("a section");
+      if (t.empty()) continue;
+      const std::string& name = t[0];
+      if (name.empty() || name[0] != '$') bad("expected a section such as $Nodes, got '" + name + "'");
+      if (name == "$MeshFormat") readFormat();
+      else if (name == "$Entities") readEntities();
+      else if (name == "$Nodes") readNodes();
+      else if (name == "$Elements") readElements();
+      else skipSection(name);
+      if (name == "$MeshFormat" || name == "$Entities" || name == "$Nodes" || name == "$Elements") {
+        auto end = next(("$End" + name.substr(1)).c_str());
+        if (end.empty() || end[0] != "$End" + name.substr(1)) bad("expected $End" + name.substr(1));
+      }
+    }
+  }
+
+  void skipSection(const std::string& name) {
+    const std::string end = "$End" + name.substr(1);
+    while (true) {
+      auto t = next(end.c_str());
+      if (!t.empty() && t[0] == end) return;
+    }
+  }
+
+  void readFormat() {
+    auto t = next("the format version");
+    need(t, 3, "'version file-type data-size'");
+    if (t[1] != "0") bad("binary .msh files are not supported; save the mesh as ASCII");
+    if (t[0] == "2.2" || t[0] == "2.1" || t[0] == "2") version_ = 2;
+    else if (t[0] == "4.1") version_ = 4;
+    else bad("unsupported .msh version " + t[0] + " (supported: 2.2 and 4.1, ASCII)");
+  }
+
+  void requireFormat() const {
+    if (version_ == 0) bad("section before $MeshFormat");
+  }
+
+  void readEntities() {
+    requireFormat();
+    auto t = next("the entity counts");
+    need(t, 4, "'numPoints numCurves numSurfaces numVolumes'");
+    long long counts[4];
+    for (int d = 0; d < 4; ++d) counts[d] = toInteger(t[static_cast<size_t>(d)], "an entity count");
+    for (int d = 0; d < 4; ++d) {
+      for (long long i = 0; i < counts[d]; ++i) {
+        auto e = next("an entity");
+        if (d < 3) continue;
+        // volumeTag minX minY minZ maxX maxY maxZ numPhysicalTags physicalTag ...
+        need(e, 8, "a volume entity");
+        const long long tag = toInteger(e[0], "a volume tag");
+        const long long physicalCount = toInteger(e[7], "a physical tag count");
+        if (physicalCount > 0) {
+          need(e, 9, "a physical tag");
+          volumePhysical_[tag] = toInteger(e[8], "a physical tag");
+        }
+      }
+    }
+  }
+
+  void addNode(long long tag, const std::vector<std::string>& xyz, size_t first) {
+    if (!nodeIndex_.emplace(tag, mesh_.nodeCount()).second) bad("node tag " + std::to_string(tag) + " is repeated");
+    mesh_.nodes.emplace_back(toDouble(xyz[first], "a coordinate"), toDouble(xyz[first + 1], "a coordinate"),
+                             toDouble(xyz[first + 2], "a coordinate"));
+  }
+
+  void readNodes() {
+    requireFormat();
+    sawNodes_ = true;
+    if (version_ == 2) {
+      auto t = next("the node count");
+      need(t, 1, "the node count");
+      const long long n = toInteger(t[0], "the node count");
+      for (long long i = 0; i < n; ++i) {
+        auto v = next("a node");
+        need(v, 4, "'tag x y z'");
+        addNode(toInteger(v[0], "a node tag"), v, 1);
+      }
+      return;
+    }
+    auto t = next("the node block header");
+    need(t, 4, "'numEntityBlocks numNodes minNodeTag maxNodeTag'");
+    const long long blocks = toInteger(t[0], "a block count");
+    for (long long b = 0; b < blocks; ++b) {
+      auto h = next("a node block");
+      need(h, 4, "'entityDim entityTag parametric numNodesInBlock'");
+      const long long dim = toInteger(h[0], "an entity dimension");
+      const bool parametric = toInteger(h[2], "the parametric flag") != 0;
+      const long long n = toInteger(h[3], "a node count");
+      std::vector<long long> tags;
+      for (long long i = 0; i < n; ++i) {
+        auto v = next("a node tag");
+        need(v, 1, "a node tag");
+        tags.push_back(toInteger(v[0], "a node tag"));
+      }
+      for (long long i = 0; i < n; ++i) {
+        auto v = next("node coordinates");
+        need(v, static_cast<size_t>(3 + (parametric ? dim : 0)), "'x y z' (and parametric coordinates)");
+        addNode(tags[static_cast<size_t>(i)], v, 0);
+      }
+    }
+  }
+
+  static const char* volumeTypeName(long long type) {
+    switch (type) {
+      case 5: return "8-node hexahedron";
+      case 6: return "6-node prism";
+      case 7: return "5-node pyramid";
+      case 11: return "10-node tetrahedron";
+      case 12: return "27-node hexahedron";
+      case 13: return "18-node prism";
+      case 14: return "14-node pyramid";
+      case 17: return "20-node hexahedron";
+      case 18: return "15-node prism";
+      case 19: return "13-node pyramid";
+      case 29: return "20-node tetrahedron";
+      case 30: return "35-node tetrahedron";
+      case 31: return "56-node tetrahedron";
+      default: return nullptr;
+    }
+  }
+
+  // Points, lines, triangles and quadrangles of any order (the boundary Gmsh saves with the volume).
+  static bool lowerDimensional(long long type) {
+    static const std::set<long long> types{1, 2, 3, 8, 9, 10, 15, 16, 20, 21, 22, 23, 24, 25, 26, 27, 28, 36, 37};
+    return types.count(type) > 0;
+  }
+
+  [[noreturn]] void unsupported(long long tag, long long type) const {
+    const char* name = volumeTypeName(type);
+    bad("element " + std::to_string(tag) + " has type " + std::to_string(type) +
+        (name ? std::string(" (") + name + ")" : std::string(" (unknown)")) +
+        "; only 4-node tetrahedra (type 4) are supported");
+  }
+
+  void addTet(long long tag, const std::vector<std::string>& t, size_t first, long long regionTag) {
+    need(t, first + 4, "4 node tags");
+    std::array<int, 4> tet{};
+    for (size_t a = 0; a < 4; ++a) {
+      const long long nodeTag = toInteger(t[first + a], "a node tag");
+      auto it = nodeIndex_.find(nodeTag);
+      if (it == nodeIndex_.end())
+        bad("element " + std::to_string(tag) + " uses node tag " + std::to_string(nodeTag) + ", which $Nodes does not define");
+      tet[a] = it->second;
+    }
+    mesh_.tets.push_back(tet);
+    tags_.push_back(regionTag);
+  }
+
+  void readElements() {
+    requireFormat();
+    if (!sawNodes_) bad("$Elements before $Nodes");
+    sawElements_ = true;
+    if (version_ == 2) {
+      auto t = next("the element count");
+      need(t, 1, "the element count");
+      const long long n = toInteger(t[0], "the element count");
+      for (long long i = 0; i < n; ++i) {
+        auto e = next("an element");
+        // tag type numTags tag... node...
+        need(e, 3, "'tag type numTags ...'");
+        const long long tag = toInteger(e[0], "an element tag");
+        const long long type = toInteger(e[1], "an element type");
+        const long long ntags = toInteger(e[2], "a tag count");
+        if (ntags < 0) bad("negative tag count");
+        if (type == 4) {
+          need(e, static_cast<size_t>(3 + ntags), "the element's tags");
+          const long long physical = ntags > 0 ? toInteger(e[3], "a physical tag") : 0;
+          addTet(tag, e, static_cast<size_t>(3 + ntags), physical);
+        } else if (!lowerDimensional(type)) {
+          unsupported(tag, type);
+        }
+      }
+      return;
+    }
+    auto t = next("the element block header");
+    need(t, 4, "'numEntityBlocks numElements minElementTag maxElementTag'");
+    const long long blocks = toInteger(t[0], "a block count");
+    for (long long b = 0; b < blocks; ++b) {
+      auto h = next("an element block");
+      need(h, 4, "'entityDim entityTag elementType numElementsInBlock'");
+      const long long dim = toInteger(h[0], "an entity dimension");
+      const long long entity = toInteger(h[1], "an entity tag");
+      const long long type = toInteger(h[2], "an element type");
+      const long long n = toInteger(h[3], "an element count");
+      auto physical = volumePhysical_.find(entity);
+      const long long regionTag = physical == volumePhysical_.end() ? 0 : physical->second;
+      for (long long i = 0; i < n; ++i) {
+        auto e = next("an element");
+        need(e, 1, "an element tag");
+        const long long tag = toInteger(e[0], "an element tag");
+        if (dim < 3) continue;
+        if (type != 4) unsupported(tag, type);
+        addTet(tag, e, 1, regionTag);
+      }
+    }
+  }
+
+  std::string path_;
+  std::vector<std::string> lines_;
+  size_t line_ = 0;  // lines read so far: the 1-based number of the last one
+  int version_ = 0;
+  bool sawNodes_ = false, sawElements_ = false;
+  TetMesh mesh_;
+  std::unordered_map<long long, int> nodeIndex_;
+  std::vector<long long> tags_;
+  std::map<long long, long long> volumePhysical_;
+};
+
+// Collects the messages VTK would otherwise print on the terminal.
+class VtkErrorCollector : public vtkCommand {
+ public:
+  static VtkErrorCollector* New() { return new VtkErrorCollector; }
+  void Execute(vtkObject*, unsigned long, void* data) override {
+    if (data) messages += std::string(messages.empty() ? "" : "; ") + static_cast<const char*>(data);
+  }
+  std::string messages;
+};
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The scene document.
+
+// Duplicate keys: nlohmann keeps the last one silently, so the parser callback tracks the keys of
+// every open object and remembers the JSON path of the first repetition.
+class DuplicateKeyCheck {
+ public:
+  bool operator()(int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        countElement();
+        stack_.push_back({event == json::parse_event_t::object_start, {}, {}, -1});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!stack_.empty()) stack_.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        if (stack_.empty()) break;
+        const std::string key = parsed.get<std::string>();
+        stack_.back().key = key;
+        if (!stack_.back().keys.insert(key).second && !duplicate) duplicate = path(stack_.size());
+        break;
+      }
+      case json::parse_event_t::value:
+        countElement();
+        break;
+    }
+    return true;
+  }
+  std::optional<std::string> duplicate;
+  // The path of the value being read: where a number overflowed.
+  std::string currentPath() const {
+    if (stack_.empty()) return "";
+    return path(stack_.size() - 1) + selector(stack_.back(), stack_.back().index + 1);
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    long index;
+  };
+  static std::string selector(const Frame& f, long index) {
+    std::string s(1, '/');
+    s += f.object ? pointerToken(f.key) : std::to_string(index);
+    return s;
+  }
+  void countElement() {
+    if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
+  }
+  std::string path(size_t frames) const {
+    std::string p;
+    for (size_t i = 0; i < frames; ++i) p += selector(stack_[i], stack_[i].index);
+    return p;
+  }
+  std::vector<Frame> stack_;
+};
+
+std::string lineColumn(const std::string& text, size_t byte) {
+  // nlohmann's byte is the 1-based position of the last character read.
+  const size_t end = std::min(byte > 0 ? byte - 1 : 0, text.size());
+  size_t line = 1, column = 1;
+  for (size_t i = 0; i < end; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// nlohmann's what() is "[json.exception.parse_error.101] parse error at line L, column C: why".
+std::string parseErrorReason(const std::string& what) {
+  const size_t column = what.find("column ");
+  if (column != std::string::npos) {
+    const size_t colon = what.find(": ", column);
+    if (colon != std::string::npos) return what.substr(colon + 2);
+  }
+  const size_t bracket = what.find("] ");
+  return bracket == std::string::npos ? what : what.substr(bracket + 2);
+}
+
+class SceneParser {
+ public:
+  explicit SceneParser(std::string baseDir) : baseDir_(std::move(baseDir)) {}
+
+  SceneFile parse(const json& root) {
+    const Object o(root, "",
+                   {"format", "version", "description", "steps", "mesh", "materials", "fixed_nodes", "needle",
+                    "insertion", "regularisation", "solver", "observations", "loads", "robot", "report"});
+    if (o.has("format")) {
+      const json& f = o["format"];
+      if (!f.is_string() || f.get<std::string>() != "needlesteer-scene")
+        fail(o.path("format"), "must be \"needlesteer-scene\", got " + describe(f));
+    }
+    if (o.has("version") && integer(o["version"], o.path("version"), 0) != 1)
+      fail(o.path("version"), "unsupported version " + o["version"].dump() + " (this program reads version 1)");
+    if (o.has("description") && !o["description"].is_string())
+      fail(o.path("description"), "must be a string, got " + describe(o["description"]));
+
+    SceneFile f;
+    auto& d = f.description;
+    if (!o.has("mesh")) fail("/mesh", "is required (inline nodes and tets, a file, or a box)");
+    d.mesh = mesh(o["mesh"], o.path("mesh"));
+    d.materials = o.has("materials") ? materials(o["materials"], o.path("materials"), d.mesh)
+                                     : defaultMaterials(d.mesh);
+    if (o.has("fixed_nodes")) d.fixedNodes = fixedNodes(o["fixed_nodes"], o.path("fixed_nodes"), d.mesh);
+    checkUnusedNodes(d.mesh, d.fixedNodes);
+    if (o.has("needle")) needle(o["needle"], o.path("needle"), d);
+    if (o.has("insertion")) d.insertion = insertion(o["insertion"], o.path("insertion"));
+    if (o.has("regularisation")) regularisation(o["regularisation"], o.path("regularisation"), d);
+    if (o.has("solver")) solver(o["solver"], o.path("solver"), d);
+    if (o.has("observations")) observations(o["observations"], o.path("observations"), f);
+    if (o.has("loads")) loads(o["loads"], o.path("loads"), f);
+    if (o.has("robot")) robot(o["robot"], o.path("robot"), f);
+    f.steps = o.has("steps") ? integer(o["steps"], o.path("steps"), 0)
+                             : (f.robotSchedule.empty() ? 1 : f.robotSchedule.back().step);
+    f.report = o.has("report") ? report(o["report"], o.path("report"), f)
+                               : std::vector<ReportPoint>{{ReportPoint::Kind::NeedleTip, 0, "needle_tip"}};
+    return f;
+  }
+
+ private:
+  // --- mesh -----------------------------------------------------------------------------------------
+  TetMesh mesh(const json& j, const std::string& path) {
+    const Object o(j, path, {"nodes", "tets", "regions", "file", "scale", "region_array", "box"});
+    const int variants = int(o.has("nodes")) + int(o.has("file")) + int(o.has("box"));
+    if (variants != 1) fail(path, "give exactly one of \"nodes\" (with \"tets\"), \"file\" or \"box\"");
+    auto only = [&](const char* key, const char* variant) {
+      if (o.has(key) && !o.has(variant))
+        fail(o.path(key), std::string("is only allowed with \"") + variant + "\"");
+    };
+    only("tets", "nodes");
+    only("regions", "nodes");
+    only("scale", "file");
+    only("region_array", "file");
+    if (o.has("nodes")) return inlineMesh(o);
+    if (o.has("box")) return boxMesh(o["box"], o.path("box"));
+    return fileMesh(o);
+  }
+
+  TetMesh inlineMesh(const Object& o) {
+    TetMesh m;
+    if (!o.has("tets")) fail(o.path("tets"), "is required with \"nodes\"");
+    const json& nodes = array(o["nodes"], o.path("nodes"));
+    for (size_t i = 0; i < nodes.size(); ++i) m.nodes.push_back(vec3(nodes[i], child(o.path("nodes"), i)));
+    const json& tets = array(o["tets"], o.path("tets"));
+    for (size_t e = 0; e < tets.size(); ++e) {
+      const std::string p = child(o.path("tets"), e);
+      if (!tets[e].is_array() || tets[e].size() != 4) fail(p, "must be an array of 4 node indices, got " + describe(tets[e]));
+      std::array<int, 4> t{};
+      for (size_t a = 0; a < 4; ++a) t[a] = indexIn(tets[e][a], child(p, a), m.nodeCount(), "node");
+      m.tets.push_back(t);
+    }
+    if (o.has("regions")) {
+      const json& regions = array(o["regions"], o.path("regions"));
+      if (regions.size() != m.tets.size())
+        fail(o.path("regions"), "has " + std::to_string(regions.size()) + " entries for " +
+                                    std::to_string(m.tets.size()) + " tetrahedra");
+      for (size_t e = 0; e < regions.size(); ++e) m.regions.push_back(integer(regions[e], child(o.path("regions"), e), 0));
+    }
+    if (Status st = m.validate(); !st) fail(o.path(), st.error());
+    return m;
+  }
+
+  TetMesh boxMesh(const json& j, const std::string& path) {
+    const Object o(j, path, {"size", "cells", "origin"});
+    if (!o.has("size")) fail(o.path("size"), "is required");
+    const Vec3 size = vec3(o["size"], o.path("size"));
+    for (int c = 0; c < 3; ++c)
+      if (!(size[c] > 0)) fail(child(o.path("size"), static_cast<size_t>(c)), "must be > 0, got " + formatNumber(size[c]));
+    std::array<int, 3> cells{1, 1, 1};
+    if (o.has("cells")) {
+      const json& c = o["cells"];
+      if (!c.is_array() || c.size() != 3) fail(o.path("cells"), "must be an array of 3 integers, got " + describe(c));
+      for (size_t k = 0; k < 3; ++k) cells[k] = integer(c[k], child(o.path("cells"), k), 1);
+      const double total = double(cells[0]) * cells[1] * cells[2];
+      if (total > 1e7) fail(o.path("cells"), "asks for " + formatNumber(6 * total) + " tetrahedra, too many");
+    }
+    const Vec3 origin = o.has("origin") ? vec3(o["origin"], o.path("origin")) : Vec3::Zero();
+    TetMesh m = engine::makeBoxTetMesh(size, cells, origin);
+    if (Status st = m.validate(); !st) fail(path, st.error());
+    return m;
+  }
+
+  TetMesh fileMesh(const Object& o) {
+    const json& f = o["file"];
+    if (!f.is_string() || f.get<std::string>().empty())
+      fail(o.path("file"), "must be a file name, got " + describe(f));
+    std::filesystem::path p(f.get<std::string>());
+    if (p.is_relative() && !baseDir_.empty()) p = std::filesystem::path(baseDir_) / p;
+    const double scale = optionalNumber(o, "scale", 1.0, Bound::Positive);
+    const std::string ext = lowerExtension(p.string());
+    if (ext != ".msh" && ext != ".vtu")
+      fail(o.path("file"), "unknown mesh file type '" + ext + "' (supported: .msh, .vtu)");
+    std::string regionArray;
+    if (o.has("region_array")) {
+      const json& r = o["region_array"];
+      if (ext != ".vtu") fail(o.path("region_array"), "is only used by .vtu files");
+      if (!r.is_string() || r.get<std::string>().empty())
+        fail(o.path("region_array"), "must be a cell array name, got " + describe(r));
+      regionArray = r.get<std::string>();
+    }
+    auto m = ext == ".msh" ? readGmshTetMesh(p.string(), scale) : readVtuTetMesh(p.string(), scale, regionArray);
+    if (!m) fail(o.path("file"), m.error());
+    return std::move(*m);
+  }
+
+  static int regionCount(const TetMesh& m) {
+    int n = 1;
+    for (int e = 0; e < m.tetCount(); ++e) n = std::max(n, m.region(e) + 1);
+    return n;
+  }
+
+  static std::vector<engine::ElasticMaterial> defaultMaterials(const TetMesh& m) {
+    return std::vector<engine::ElasticMaterial>(static_cast<size_t>(regionCount(m)), engine::ElasticMaterial{1300.0, 0.45});
+  }
+
+  std::vector<engine::ElasticMaterial> materials(const json& j, const std::string& path, const TetMesh& m) {
+    array(j, path);
+    std::vector<engine::ElasticMaterial> out;
+    for (size_t r = 0; r < j.size(); ++r) {
+      const Object o(j[r], child(path, r), {"young_modulus", "poisson_ratio"});
+      engine::ElasticMaterial mat{1300.0, 0.45};
+      mat.youngModulus = optionalNumber(o, "young_modulus", mat.youngModulus, Bound::Positive);
+      mat.poissonRatio = optionalNumber(o, "poisson_ratio", mat.poissonRatio, Bound::Any);
+      if (!(mat.poissonRatio > -1.0 && mat.poissonRatio < 0.5))
+        fail(o.path("poisson_ratio"), "must lie in (-1, 0.5), got " + formatNumber(mat.poissonRatio));
+      out.push_back(mat);
+    }
+    const int needed = regionCount(m);
+    if (static_cast<int>(out.size()) < needed)
+      fail(path, "has " + std::to_string(out.size()) + " material(s) but the mesh has " + std::to_string(needed) +
+                     " regions (one material per region, in region order)");
+    return out;
+  }
+
+  std::vector<int> fixedNodes(const json& j, const std::string& path, const TetMesh& m) {
+    if (j.is_string()) {
+      if (j.get<std::string>() != "box_corners")
+        fail(path, "must be a list of node indices or \"box_corners\", got " + describe(j));
+      return engine::boxCornerNodes(m);
+    }
+    if (!j.is_array()) fail(path, "must be a list of node indices or \"box_corners\", got " + describe(j));
+    std::vector<int> out;
+    for (size_t i = 0; i < j.size(); ++i) out.push_back(indexIn(j[i], child(path, i), m.nodeCount(), "node"));
+    return out;
+  }
+
+  // A free node without element has no stiffness: the tissue matrix would be singular.
+  static void checkUnusedNodes(const TetMesh& m, const std::vector<int>& fixed) {
+    std::vector<char> used(static_cast<size_t>(m.nodeCount()), 0);
+    for (const auto& t : m.tets)
+      for (int n : t) used[static_cast<size_t>(n)] = 1;
+    for (int n : fixed) used[static_cast<size_t>(n)] = 1;
+    for (int n = 0; n < m.nodeCount(); ++n)
+      if (!used[static_cast<size_t>(n)])
+        fail("/mesh", "node " + std::to_string(n) + " belongs to no tetrahedron and is not fixed (it would have no stiffness)");
+  }
+
+  // --- needle ---------------------------------------------------------------------------------------
+  void needle(const json& j, const std::string& path, engine::SceneDescription& d) {
+    const Object o(j, path,
+                   {"length", "outer_diameter", "inner_diameter", "young_modulus", "poisson_ratio", "beams", "base"});
+    auto& n = d.needle;
+    n.length = optionalNumber(o, "length", n.length, Bound::Positive);
+    n.outerDiameter = optionalNumber(o, "outer_diameter", n.outerDiameter, Bound::Positive);
+    n.innerDiameter = optionalNumber(o, "inner_diameter", n.innerDiameter, Bound::NonNegative);
+    if (!(n.innerDiameter < n.outerDiameter))
+      fail(o.has("inner_diameter") ? o.path("inner_diameter") : o.path("outer_diameter"),
+           "inner diameter " + formatNumber(n.innerDiameter) + " m must be smaller than the outer diameter " +
+               formatNumber(n.outerDiameter) + " m");
+    n.youngModulus = optionalNumber(o, "young_modulus", n.youngModulus, Bound::Positive);
+    n.poissonRatio = optionalNumber(o, "poisson_ratio", n.poissonRatio, Bound::Any);
+    if (!(n.poissonRatio > -1.0 && n.poissonRatio < 0.5))
+      fail(o.path("poisson_ratio"), "must lie in (-1, 0.5), got " + formatNumber(n.poissonRatio));
+    if (o.has("beams")) n.beamCount = integer(o["beams"], o.path("beams"), 1);
+    if (n.beamCount > 100000) fail(o.path("beams"), "is too large, got " + std::to_string(n.beamCount));
+    if (Status st = n.validate(); !st) fail(path, st.error());
+    if (o.has("base")) {
+      const Object b(o["base"], o.path("base"), {"position", "orientation", "direction"});
+      if (b.has("position")) d.needleBase.position = vec3(b["position"], b.path("position"));
+      d.needleBase.orientation = orientationOf(b, d.needleBase.orientation);
+    }
+  }
+
+  static engine::InsertionParameters insertion(const json& j, const std::string& path) {
+    const Object o(j, path, {"puncture_force", "surface_friction", "axial_resistance", "spacing", "contact_distance"});
+    engine::InsertionParameters p;
+    p.punctureForce = optionalNumber(o, "puncture_force", p.punctureForce, Bound::Positive);
+    p.surfaceFriction = optionalNumber(o, "surface_friction", p.surfaceFriction, Bound::NonNegative);
+    p.axialResistance = optionalNumber(o, "axial_resistance", p.axialResistance, Bound::NonNegative);
+    if (p.axialResistance > 1.0) fail(o.path("axial_resistance"), "must lie in [0, 1], got " + formatNumber(p.axialResistance));
+    p.spacing = optionalNumber(o, "spacing", p.spacing, Bound::Positive);
+    p.contactDistance = optionalNumber(o, "contact_distance", p.contactDistance, Bound::Positive);
+    if (Status st = p.validate(); !st) fail(path, st.error());
+    return p;
+  }
+
+  static void regularisation(const json& j, const std::string& path, engine::SceneDescription& d) {
+    const Object o(j, path, {"k_n", "k_v"});
+    d.needleRegularisation = optionalNumber(o, "k_n", d.needleRegularisation, Bound::Positive);
+    d.tissueRegularisation = optionalNumber(o, "k_v", d.tissueRegularisation, Bound::NonNegative);
+  }
+
+  static void solver(const json& j, const std::string& path, engine::SceneDescription& d) {
+    const Object o(j, path,
+                   {"max_iterations", "tolerance", "warm_start", "direct_linear", "regularisation",
+                    "block_regularisation", "symmetry_tolerance", "tissue_solver"});
+    if (o.has("tissue_solver")) {
+      const json& m = o["tissue_solver"];
+      if (m == "exact") d.tissueSolver = engine::TissueSolverMode::exact;
+      else if (m == "warped") d.tissueSolver = engine::TissueSolverMode::warped;
+      else fail(o.path("tissue_solver"), "must be \"exact\" or \"warped\", got " + describe(m));
+    }
+    engine::GaussSeidelSettings& s = d.solver;
+    if (o.has("max_iterations")) s.maxIterations = integer(o["max_iterations"], o.path("max_iterations"), 1);
+    s.tolerance = optionalNumber(o, "tolerance", s.tolerance, Bound::Positive);
+    if (o.has("warm_start")) s.warmStart = boolean(o["warm_start"], o.path("warm_start"));
+    if (o.has("direct_linear")) s.directLinear = boolean(o["direct_linear"], o.path("direct_linear"));
+    s.regularisation = optionalNumber(o, "regularisation", s.regularisation, Bound::NonNegative);
+    s.blockRegularisation = optionalNumber(o, "block_regularisation", s.blockRegularisation, Bound::NonNegative);
+    s.symmetryTolerance = optionalNumber(o, "symmetry_tolerance", s.symmetryTolerance, Bound::NonNegative);
+  }
+
+  // --- observations, loads, robot, report -----------------------------------------------------------
+  static void observations(const json& j, const std::string& path, SceneFile& f) {
+    const Object o(j, path, {"markers", "observed", "bind_distance"});
+    auto& d = f.description;
+    d.observationBindDistance = optionalNumber(o, "bind_distance", d.observationBindDistance, Bound::Positive);
+    if (o.has("markers")) {
+      const json& m = array(o["markers"], o.path("markers"));
+      Eigen::Matrix3Xd rest(3, d.mesh.nodeCount());
+      for (int i = 0; i < d.mesh.nodeCount(); ++i) rest.col(i) = d.mesh.nodes[static_cast<size_t>(i)];
+      for (size_t i = 0; i < m.size(); ++i) {
+        const std::string p = child(o.path("markers"), i);
+        const Vec3 x = vec3(m[i], p);
+        auto e = engine::locatePoint(d.mesh.tets, rest, x, 1e-9);
+        if (!e)
+          fail(p, "the point (" + formatNumber(x.x()) + ", " + formatNumber(x.y()) + ", " + formatNumber(x.z()) +
+                      ") m lies outside the mesh");
+        d.markers.push_back(*e);
+      }
+    }
+    if (o.has("observed")) {
+      const json& m = array(o["observed"], o.path("observed"));
+      for (size_t i = 0; i < m.size(); ++i) f.observations.push_back(vec3(m[i], child(o.path("observed"), i)));
+    }
+  }
+
+  static void loads(const json& j, const std::string& path, SceneFile& f) {
+    const Object o(j, path, {"tissue", "needle"});
+    const auto& d = f.description;
+    if (o.has("tissue")) {
+      const json& list = array(o["tissue"], o.path("tissue"));
+      f.tissueLoads = Eigen::VectorXd::Zero(3 * d.mesh.nodeCount());
+      for (size_t i = 0; i < list.size(); ++i) {
+        const Object l(list[i], child(o.path("tissue"), i), {"node", "force"});
+        if (!l.has("node")) fail(l.path("node"), "is required");
+        const int node = indexIn(l["node"], l.path("node"), d.mesh.nodeCount(), "tissue node");
+        if (l.has("force")) f.tissueLoads.segment<3>(3 * node) += vec3(l["force"], l.path("force"));
+      }
+    }
+    if (o.has("needle")) {
+      const json& list = array(o["needle"], o.path("needle"));
+      const int nodes = d.needle.beamCount + 1;
+      f.needleLoads = Eigen::VectorXd::Zero(6 * nodes);
+      for (size_t i = 0; i < list.size(); ++i) {
+        const Object l(list[i], child(o.path("needle"), i), {"node", "force", "moment"});
+        if (!l.has("node")) fail(l.path("node"), "is required");
+        const int node = needleNode(l["node"], l.path("node"), nodes);
+        if (l.has("force")) f.needleLoads.segment<3>(6 * node) += vec3(l["force"], l.path("force"));
+        if (l.has("moment")) f.needleLoads.segment<3>(6 * node + 3) += vec3(l["moment"], l.path("moment"));
+      }
+    }
+  }
+
+  static int needleNode(const json& j, const std::string& path, int nodes) {
+    if (j.is_string()) {
+      if (j.get<std::string>() == "tip") return nodes - 1;
+      if (j.get<std::string>() == "base") return 0;
+      fail(path, "must be a needle node index, \"base\" or \"tip\", got " + describe(j));
+    }
+    return indexIn(j, path, nodes, "needle node");
+  }
+
+  static void robot(const json& j, const std::string& path, SceneFile& f) {
+    const Object o(j, path, {"keyframes", "push"});
+    if (o.has("keyframes") && o.has("push")) fail(path, "give either \"keyframes\" or \"push\", not both");
+    const engine::Pose& base = f.description.needleBase;
+    if (o.has("push")) {
+      const Object p(o["push"], o.path("push"), {"direction", "speed_m_per_step"});
+      RobotPush push;
+      push.direction = p.has("direction") ? direction(p["direction"], p.path("direction"))
+                                          : (base.orientation * Vec3::UnitX()).normalized();
+      if (!p.has("speed_m_per_step")) fail(p.path("speed_m_per_step"), "is required");
+      push.speedPerStep = number(p["speed_m_per_step"], p.path("speed_m_per_step"), Bound::Any);
+      f.push = push;
+    }
+    if (o.has("keyframes")) {
+      const json& list = array(o["keyframes"], o.path("keyframes"));
+      if (list.empty()) fail(o.path("keyframes"), "must hold at least one keyframe");
+      for (size_t i = 0; i < list.size(); ++i) {
+        const Object k(list[i], child(o.path("keyframes"), i), {"step", "position", "orientation", "direction"});
+        if (!k.has("step")) fail(k.path("step"), "is required");
+        if (!k.has("position")) fail(k.path("position"), "is required");
+        ScheduledPose s;
+        s.step = integer(k["step"], k.path("step"), 1);
+        if (!f.robotSchedule.empty() && s.step <= f.robotSchedule.back().step)
+          fail(k.path("step"), "must be greater than the previous keyframe's step " +
+                                   std::to_string(f.robotSchedule.back().step) + ", got " + std::to_string(s.step));
+        s.pose.position = vec3(k["position"], k.path("position"));
+        s.pose.orientation = orientationOf(k, base.orientation);
+        f.robotSchedule.push_back(s);
+      }
+    }
+  }
+
+  static std::vector<ReportPoint> report(const json& j, const std::string& path, const SceneFile& f) {
+    array(j, path);
+    std::vector<ReportPoint> out;
+    const int needleNodes = f.description.needle.beamCount + 1;
+    for (size_t i = 0; i < j.size(); ++i) {
+      const std::string p = child(path, i);
+      if (!j[i].is_string()) fail(p, "must be a point name such as \"needle_tip\", got " + describe(j[i]));
+      const std::string name = j[i].get<std::string>();
+      ReportPoint r{ReportPoint::Kind::NeedleTip, needleNodes - 1, name};
+      if (name != "needle_tip") {
+        const size_t colon = name.find(':');
+        const std::string kind = name.substr(0, colon);
+        int count = 0;
+        if (kind == "needle_node") {
+          r.kind = ReportPoint::Kind::NeedleNode;
+          count = needleNodes;
+        } else if (kind == "tissue_node") {
+          r.kind = ReportPoint::Kind::TissueNode;
+          count = f.description.mesh.nodeCount();
+        } else if (kind == "marker") {
+          r.kind = ReportPoint::Kind::Marker;
+          count = static_cast<int>(f.description.markers.size());
+        } else {
+          fail(p, "unknown point \"" + name + "\" (use needle_tip, needle_node:K, tissue_node:K or marker:K)");
+        }
+        const std::string number = colon == std::string::npos ? "" : name.substr(colon + 1);
+        if (number.empty() || number.size() > 9 || !std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; }))
+          fail(p, "\"" + name + "\" needs an index: " + kind + ":K");
+        r.index = std::stoi(number);
+        if (r.index >= count)
+          fail(p, "\"" + name + "\": index " + std::to_string(r.index) + " is out of range [0, " +
+                      std::to_string(count) + ")");
+      }
+      out.push_back(r);
+    }
+    return out;
+  }
+
+  std::string baseDir_;
+};
+
+}  // namespace
+
+// -----------------------------------------------------------------------------------------------------
+
+engine::Pose SceneFile::robotPoseAt(int step) const {
+  const engine::Pose& base = description.needleBase;
+  if (push) {
+    engine::Pose p = base;
+    p.position += static_cast<double>(step) * push->speedPerStep * push->direction;
+    return p;
+  }
+  if (robotSchedule.empty() || step <= 0) return base;
+  ScheduledPose previous{0, base};
+  for (const ScheduledPose& k : robotSchedule) {
+    if (step <= k.step) {
+      const double t = static_cast<double>(step - previous.step) / static_cast<double>(k.step - previous.step);
+      engine::Pose p;
+      p.position = (1.0 - t) * previous.pose.position + t * k.pose.position;
+      p.orientation = previous.pose.orientation.slerp(t, k.pose.orientation).normalized();
+      return p;
+    }
+    previous = k;
+  }
+  return robotSchedule.back().pose;
+}
+
+Result<SceneFile> parseSceneJson(const std::string& text, const std::string& baseDir, const std::string& sourceName) {
+  json root;
+  DuplicateKeyCheck duplicates;
+  try {
+    root = json::parse(text, std::ref(duplicates), true, false);
+  } catch (const json::parse_error& e) {
+    return makeError(sourceName + ": " + lineColumn(text, e.byte) + ": malformed JSON: " + parseErrorReason(e.what()));
+  } catch (const json::out_of_range& e) {
+    // 406: a number literal beyond the range of a double (1e999), which would read as infinity.
+    const std::string_view what = e.what();
+    std::string_view literal = what;
+    if (const size_t open = what.find('\''); open != std::string_view::npos) {
+      literal = what.substr(open + 1);
+      literal = literal.substr(0, literal.find('\''));
+    }
+    return makeError(sourceName + ": " + duplicates.currentPath() + ": must be a finite number, got " + std::string(literal) +
+                     " (beyond the range of a double)");
+  } catch (const std::exception& e) {
+    return makeError(sourceName + ": malformed JSON: " + e.what());
+  }
+  if (duplicates.duplicate) return makeError(sourceName + ": " + *duplicates.duplicate + ": key given more than once");
+  try {
+    SceneFile f = SceneParser(baseDir).parse(root);
+    f.sourceName = sourceName;
+    return f;
+  } catch (const BadValue& e) {
+    return makeError(sourceName + ": " + (e.path.empty() ? std::string() : e.path + ": ") + e.message);
+  } catch (const std::exception& e) {
+    return makeError(sourceName + ": " + e.what());
+  }
+}
+
+Result<SceneFile> loadSceneFile(const std::string& path) {
+  auto text = readText(path);
+  if (!text) return makeError(text.error());
+  const std::filesystem::path p(path);
+  return parseSceneJson(*text, p.parent_path().string(), path);
+}
+
+Result<engine::Scene> createScene(const SceneFile& file) {
+  auto scene = engine::Scene::create(file.description);
+  if (!scene) return makeError(file.sourceName + ": " + scene.error());
+  if (file.tissueLoads.size() > 0) scene->setTissueLoads(file.tissueLoads);
+  if (file.needleLoads.size() > 0) scene->setNeedleLoads(file.needleLoads);
+  if (!file.observations.empty()) scene->setObservations(file.observations);
+  return scene;
+}
+
+engine::Vec3 reportPosition(const engine::Scene& scene, const SceneFile& file, const ReportPoint& point) {
+  switch (point.kind) {
+    case ReportPoint::Kind::NeedleTip: return scene.needle().tipPosition();
+    case ReportPoint::Kind::NeedleNode: return scene.needle().position(point.index);
+    case ReportPoint::Kind::TissueNode: return scene.tissue().positions().col(point.index);
+    case ReportPoint::Kind::Marker:
+      return file.description.markers[static_cast<size_t>(point.index)].position(scene.tissue().positions());
+  }
+  return Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+}
+
+Result<TetMesh> readGmshTetMesh(const std::string& path, double scale) {
+  auto text = readText(path);
+  if (!text) return makeError(text.error());
+  auto mesh = GmshReader(path, *text).read();
+  if (!mesh) return mesh;
+  if (Status st = finishMesh(*mesh, path, scale); !st) return makeError(st.error());
+  return mesh;
+}
+
+Result<TetMesh> readVtuTetMesh(const std::string& path, double scale, const std::string& regionArray) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return makeError(path + ": no such file");
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  vtkNew<VtkErrorCollector> errors;
+  reader->AddObserver(vtkCommand::ErrorEvent, errors);
+  reader->AddObserver(vtkCommand::WarningEvent, errors);
+  if (!reader->CanReadFile(path.c_str())) return makeError(path + ": not a VTK XML unstructured grid (.vtu) file");
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  if (!errors->messages.empty() || grid == nullptr)
+    return makeError(path + ": VTK could not read the file: " + trimmed(errors->messages));
+  TetMesh mesh;
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i) {
+    double x[3];
+    grid->GetPoint(i, x);
+    mesh.nodes.emplace_back(x[0], x[1], x[2]);
+  }
+  vtkDataArray* tags = nullptr;
+  if (!regionArray.empty() || grid->GetCellData()->HasArray("region")) {
+    const std::string name = regionArray.empty() ? "region" : regionArray;
+    tags = grid->GetCellData()->GetArray(name.c_str());
+    if (tags == nullptr) return makeError(path + ": no cell data array named '" + name + "'");
+    if (tags->GetNumberOfComponents() != 1) return makeError(path + ": cell array '" + name + "' must have one component");
+  }
+  std::vector<long long> regionTags;
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {
+    const int type = grid->GetCellType(c);
+    if (type != VTK_TETRA)
+      return makeError(path + ": cell " + std::to_string(c) + " has VTK cell type " + std::to_string(type) +
+                       "; only VTK_TETRA (10) cells are supported");
+    grid->GetCellPoints(c, ids);
+    std::array<int, 4> t{};
+    for (int a = 0; a < 4; ++a) t[static_cast<size_t>(a)] = static_cast<int>(ids->GetId(a));
+    mesh.tets.push_back(t);
+    if (tags) {
+      const double v = tags->GetTuple1(c);
+      if (!std::isfinite(v) || v != std::floor(v))
+        return makeError(path + ": cell " + std::to_string(c) + " has a non-integer region " + formatNumber(v));
+      regionTags.push_back(static_cast<long long>(v));
+    }
+  }
+  if (mesh.tets.empty()) return makeError(path + ": the file has no cell");
+  mesh.regions = rankRegions(regionTags);
+  if (Status st = finishMesh(mesh, path, scale); !st) return makeError(st.error());
+  return mesh;
+}
+
+Status writeVtuTetMesh(const TetMesh& mesh, const std::string& path) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (const Vec3& p : mesh.nodes) points->InsertNextPoint(p.x(), p.y(), p.z());
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->SetPoints(points);
+  grid->Allocate(mesh.tetCount());
+  vtkNew<vtkIntArray> region;
+  region->SetName("region");
+  for (int e = 0; e < mesh.tetCount(); ++e) {
+    const auto& t = mesh.tets[static_cast<size_t>(e)];
+    const vtkIdType ids[4] = {t[0], t[1], t[2], t[3]};
+    grid->InsertNextCell(VTK_TETRA, 4, ids);
+    region->InsertNextValue(mesh.region(e));
+  }
+  grid->GetCellData()->AddArray(region);
+  vtkNew<vtkXMLUnstructuredGridWriter> writer;
+  vtkNew<VtkErrorCollector> errors;
+  writer->AddObserver(vtkCommand::ErrorEvent, errors);
+  writer->SetFileName(path.c_str());
+  writer->SetInputData(grid);
+  if (writer->Write() != 1 || !errors->messages.empty())
+    return makeError(path + ": VTK could not write the file: " + trimmed(errors->messages));
+  return {};
+}
+
+}  // namespace needlesteer::io
