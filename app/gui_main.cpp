@@ -9,6 +9,7 @@
 #include "needlesteer/engine/version.hpp"
 #include "needlesteer/ui/main_window.hpp"
 #include "needlesteer/ui/scene_view.hpp"
+#include "needlesteer/ui/translations.hpp"
 
 int main(int argc, char** argv) {
   // VTK needs its OpenGL format set before the application exists (see shared/BUILD-NOTES.md).
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName(QStringLiteral("NeedleSteer"));
   QApplication::setApplicationVersion(
       QString::fromUtf8(needlesteer::engine::version().data(), int(needlesteer::engine::version().size())));
+
+  needlesteer::ui::installTranslation(app, needlesteer::ui::preferredLocale());
 
   QCommandLineParser parser;
   parser.setApplicationDescription(

@@ -1,0 +1,107 @@
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "needlesteer/engine/forward_benchmark.hpp"
+
+namespace needlesteer::cli {
+
+namespace {
+
+nlohmann::json toJson(const engine::PhaseStatistics& s) {
+  return {{"median", s.median}, {"min", s.min}, {"max", s.max}};
+}
+
+void printTable(const engine::ForwardBenchmarkResult& r) {
+  const double total = r.total.median;
+  std::printf("\nforward step, tissue solver '%s': %d tetrahedra, %d beams, needle in %.1f mm, %d coupling points, "
+              "%d markers, %d constraint rows, %d steps\n",
+              r.mode == engine::TissueSolverMode::exact ? "exact" : "warped", r.tetrahedra, r.beams,
+              r.insertionDepth * 1e3, r.couplingPoints, r.markers, r.constraintRows, r.steps);
+  std::printf("  %-8s %9s %9s %9s %7s\n", "phase", "min(ms)", "med(ms)", "max(ms)", "time%");
+  auto row = [total](const char* name, const engine::PhaseStatistics& s) {
+    std::printf("  %-8s %9.3f %9.3f %9.3f %6.1f%%\n", name, s.min, s.median, s.max, 100.0 * s.median / total);
+  };
+  row("FM", r.freeMotion);
+  row("CD", r.constraintDefinition);
+  row("CC", r.compliance);
+  row("SC", r.constraintSolve);
+  row("CM", r.correctiveMotion);
+  std::printf("  %-8s %9.3f %9.3f %9.3f  (%.0f steps/s)\n", "total", r.total.min, r.total.median, r.total.max,
+              1000.0 / r.total.median);
+}
+
+}  // namespace
+
+Command benchCommand() {
+  Command c;
+  c.name = "bench";
+  c.summary = "time the forward step on the paper's scene, per phase (FM, CD, CC, SC as the paper's Fig. 14)";
+  c.options = {{"mode", true, false, "tissue solver: exact, warped or both (default both)", "MODE"},
+               {"steps", true, false, "timed steps after the 80 mm insertion (default 200)", "N"},
+               {"json", false, false, "print one JSON object"}};
+  c.run = [](const ParsedArgs& args) {
+    const std::string mode = args.value("mode").value_or("both");
+    if (mode != "exact" && mode != "warped" && mode != "both") {
+      std::cerr << "needlesteer-cli bench: --mode must be exact, warped or both, not '" << mode << "'\n";
+      return kExitUsage;
+    }
+    int steps = 200;
+    try {
+      steps = std::stoi(args.value("steps").value_or("200"));
+    } catch (const std::exception&) {
+      steps = 0;
+    }
+    if (steps < 1) {
+      std::cerr << "needlesteer-cli bench: --steps must be a positive integer\n";
+      return kExitUsage;
+    }
+    std::vector<engine::TissueSolverMode> modes;
+    if (mode != "warped") modes.push_back(engine::TissueSolverMode::exact);
+    if (mode != "exact") modes.push_back(engine::TissueSolverMode::warped);
+    nlohmann::json out;
+    for (auto m : modes) {
+      const char* name = m == engine::TissueSolverMode::exact ? "exact" : "warped";
+      int shown = -1;
+      auto progress = [&](double f) {
+        const int pct = int(f * 100);
+        if (pct / 10 != shown / 10) {
+          std::fprintf(stderr, "\rbench %s: inserting the needle %3d%%", name, pct);
+          shown = pct;
+        }
+        return true;
+      };
+      auto r = engine::runForwardBenchmark(m, steps, progress);
+      std::fprintf(stderr, "\n");
+      if (!r) {
+        std::cerr << "needlesteer-cli bench: " << r.error() << '\n';
+        return kExitFailure;
+      }
+      if (args.has("json")) {
+        out[name] = {{"phase_ms",
+                      {{"fm", toJson(r->freeMotion)},
+                       {"cd", toJson(r->constraintDefinition)},
+                       {"cc", toJson(r->compliance)},
+                       {"sc", toJson(r->constraintSolve)},
+                       {"cm", toJson(r->correctiveMotion)},
+                       {"total", toJson(r->total)}}},
+                     {"steps_per_second", 1000.0 / r->total.median},
+                     {"tetrahedra", r->tetrahedra},
+                     {"beams", r->beams},
+                     {"constraint_rows", r->constraintRows},
+                     {"coupling_points", r->couplingPoints},
+                     {"markers", r->markers},
+                     {"insertion_depth_mm", r->insertionDepth * 1e3},
+                     {"steps", r->steps}};
+      } else {
+        printTable(*r);
+      }
+    }
+    if (args.has("json")) std::cout << out.dump(2) << '\n';
+    return kExitOk;
+  };
+  return c;
+}
+
+}  // namespace needlesteer::cli
