@@ -29,5 +29,9 @@ std::vector<Command> allCommands();
 
 Command versionCommand();
 Command demoCommand();
+Command solveCommand();
+Command importCommand();
+Command phantomCommand();
+Command benchCommand();
 
 }  // namespace needlesteer::cli

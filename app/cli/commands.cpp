@@ -2,6 +2,8 @@
 
 namespace needlesteer::cli {
 
-std::vector<Command> allCommands() { return {versionCommand(), demoCommand()}; }
+std::vector<Command> allCommands() {
+  return {versionCommand(), demoCommand(), solveCommand(), importCommand(), phantomCommand(), benchCommand()};
+}
 
 }  // namespace needlesteer::cli

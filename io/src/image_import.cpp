@@ -1,0 +1,326 @@
+// importImage: dispatch by path (folder → DICOM series; file → by extension or DICOM magic), and the
+// single-file formats through ITK's ImageIO classes. Reading through the ImageIO (not an ImageFileReader)
+// puts an int16 file straight into the Volume's buffer: no second copy of a large volume.
+#include <itkImageIOBase.h>
+#include <itkMetaImageIO.h>
+#include <itkNiftiImageIO.h>
+#include <itkNrrdImageIO.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "import_detail.hpp"
+
+namespace fs = std::filesystem;
+
+namespace needlesteer::io {
+
+namespace detail {
+
+void describeConversion(const ConversionStats& stats, std::size_t voxelCount, std::vector<std::string>& warnings) {
+  const auto fraction = [&](std::int64_t n) {
+    std::ostringstream s;
+    s.precision(3);
+    s << (100.0 * static_cast<double>(n) / static_cast<double>(std::max<std::size_t>(voxelCount, 1))) << "%";
+    return s.str();
+  };
+  if (stats.rounded > 0) {
+    std::ostringstream s;
+    s.precision(3);
+    s << stats.largestRounding;
+    warnings.push_back(std::to_string(stats.rounded) + " voxel values (" + fraction(stats.rounded) +
+                       ") were not integers and were rounded (by up to " + s.str() + ")");
+  }
+  if (stats.clamped > 0) {
+    warnings.push_back(std::to_string(stats.clamped) + " voxel values (" + fraction(stats.clamped) +
+                       ") lay outside −32768…32767 (or were not numbers) and were clamped");
+  }
+}
+
+Status checkMemory(std::size_t voxelCount, const std::string& path) {
+  const double needed = static_cast<double>(voxelCount) * sizeof(Voxel);
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double kib = 0;
+  std::string unit;
+  while (meminfo >> key >> kib >> unit) {
+    if (key == "MemAvailable:") {
+      const double available = kib * 1024.0;
+      if (needed > available) {
+        std::ostringstream s;
+        s.precision(4);
+        s << "cannot import '" << path << "': its " << voxelCount << " voxels need " << needed / 1048576.0
+          << " MiB, only " << available / 1048576.0 << " MiB of memory are available";
+        return engine::makeError(s.str());
+      }
+      break;
+    }
+  }
+  return Status::success();
+}
+
+}  // namespace detail
+
+namespace {
+
+std::string inQuotes(const std::string& path) { return "'" + path + "'"; }
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+enum class Format { Nrrd, MetaImage, Nifti, Dicom, Unknown };
+
+Format formatOf(const std::string& path, std::string& extension) {
+  const std::string name = lower(fs::path(path).filename().string());
+  const auto endsWith = [&](const std::string& e) {
+    return name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0;
+  };
+  for (const char* e : {".nii.gz", ".nrrd", ".nhdr", ".mha", ".mhd", ".nii", ".dcm", ".dicom", ".ima"}) {
+    if (endsWith(e)) {
+      extension = e;
+      break;
+    }
+  }
+  if (extension.empty()) extension = lower(fs::path(path).extension().string());
+  if (extension == ".nrrd" || extension == ".nhdr") return Format::Nrrd;
+  if (extension == ".mha" || extension == ".mhd") return Format::MetaImage;
+  if (extension == ".nii" || extension == ".nii.gz") return Format::Nifti;
+  if (extension == ".dcm" || extension == ".dicom" || extension == ".ima") return Format::Dicom;
+  return Format::Unknown;
+}
+
+const char* formatName(Format f) {
+  switch (f) {
+    case Format::Nrrd:
+      return "NRRD";
+    case Format::MetaImage:
+      return "MetaImage";
+    case Format::Nifti:
+      return "NIfTI";
+    case Format::Dicom:
+      return "DICOM";
+    case Format::Unknown:
+      break;
+  }
+  return "unknown";
+}
+
+std::string itkMessage(const itk::ExceptionObject& e) {
+  std::string d = e.GetDescription();
+  while (!d.empty() && (d.back() == '\n' || d.back() == ' ')) d.pop_back();
+  return d.empty() ? std::string(e.what()) : d;
+}
+
+template <typename T>
+void convertBuffer(const char* raw, std::size_t count, Voxel* out, detail::ConversionStats& stats) {
+  detail::convertToHu<T>(raw, count, 1.0, 0.0, out, stats);
+}
+
+Result<ImportResult> importWithItk(const std::string& path, Format format, const ImportOptions& options) {
+  detail::Progress progress(options.progress, options.cancel);
+  const std::string kind = formatName(format);
+  itk::ImageIOBase::Pointer io;
+  switch (format) {
+    case Format::Nrrd:
+      io = itk::NrrdImageIO::New();
+      break;
+    case Format::MetaImage:
+      io = itk::MetaImageIO::New();
+      break;
+    default:
+      io = itk::NiftiImageIO::New();
+      break;
+  }
+  if (!progress.report(0.0)) return detail::cancelledError(path);
+  ImportResult result;
+  ImportReport& report = result.report;
+  report.format = kind;
+  report.files = {path};
+  Volume& volume = result.volume;
+  try {
+    if (!io->CanReadFile(path.c_str())) {
+      return engine::makeError("cannot import " + inQuotes(path) + ": it is not a valid " + kind + " file");
+    }
+    io->SetFileName(path);
+    io->ReadImageInformation();
+    const unsigned int nd = io->GetNumberOfDimensions();
+    if (nd < 2) {
+      return engine::makeError("cannot import " + inQuotes(path) + ": it is a " + std::to_string(nd) +
+                               "-D image; only 2-D and 3-D images can be imported");
+    }
+    for (unsigned int d = 3; d < nd; ++d) {
+      if (io->GetDimensions(d) != 1) {
+        return engine::makeError("cannot import " + inQuotes(path) + ": it is a " + std::to_string(nd) + "-D image (" +
+                                 std::to_string(io->GetDimensions(d)) + " along axis " + std::to_string(d) +
+                                 "); only one 3-D volume can be imported");
+      }
+    }
+    if (io->GetNumberOfComponents() != 1) {
+      return engine::makeError("cannot import " + inQuotes(path) + ": it has " +
+                               std::to_string(io->GetNumberOfComponents()) + " components per voxel (" +
+                               itk::ImageIOBase::GetPixelTypeAsString(io->GetPixelType()) +
+                               "); only scalar images can be imported");
+    }
+    // Geometry exactly as ITK's ImageFileReader sets it for a 3-D image.
+    for (int i = 0; i < 3; ++i) {
+      const bool present = static_cast<unsigned int>(i) < nd;
+      volume.size[i] = present ? static_cast<int>(io->GetDimensions(i)) : 1;
+      volume.spacing[i] = present ? io->GetSpacing(i) : 1.0;
+      volume.origin[i] = present ? io->GetOrigin(i) : 0.0;
+      const std::vector<double> axis = present ? io->GetDirection(i) : std::vector<double>();
+      for (int j = 0; j < 3; ++j) {
+        double v = 0.0;
+        if (present) {
+          v = static_cast<std::size_t>(j) < axis.size() && static_cast<unsigned int>(j) < nd ? axis[j] : 0.0;
+        } else {
+          v = i == j ? 1.0 : 0.0;
+        }
+        volume.direction[3 * j + i] = v;
+      }
+      if (volume.spacing[i] < 0) {  // a negative spacing is a flipped axis
+        volume.spacing[i] = -volume.spacing[i];
+        for (int j = 0; j < 3; ++j) volume.direction[3 * j + i] = -volume.direction[3 * j + i];
+      }
+      if (!(volume.spacing[i] > 0) || volume.size[i] <= 0) {
+        return engine::makeError("cannot import " + inQuotes(path) + ": axis " + std::to_string(i) + " has " +
+                                 std::to_string(volume.size[i]) + " voxels " + "and spacing " +
+                                 std::to_string(volume.spacing[i]) + " mm");
+      }
+    }
+    const auto& D = volume.direction;
+    const double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
+                       D[2] * (D[3] * D[7] - D[4] * D[6]);
+    if (!(std::abs(det) > 1e-9)) {
+      return engine::makeError("cannot import " + inQuotes(path) + ": its direction matrix is degenerate");
+    }
+    if (!progress.report(0.05)) return detail::cancelledError(path);
+    const std::size_t count =
+        static_cast<std::size_t>(volume.size[0]) * static_cast<std::size_t>(volume.size[1]) * volume.size[2];
+    itk::ImageIORegion region(nd);
+    for (unsigned int d = 0; d < nd; ++d) {
+      region.SetIndex(d, 0);
+      region.SetSize(d, io->GetDimensions(d));
+    }
+    io->SetIORegion(region);
+    const std::size_t bytes = static_cast<std::size_t>(io->GetImageSizeInBytes());
+    const std::size_t componentSize = io->GetComponentSize();
+    if (bytes != count * componentSize) {
+      return engine::makeError("cannot import " + inQuotes(path) + ": its header describes " + std::to_string(bytes) +
+                               " bytes for " + std::to_string(count) + " voxels");
+    }
+    using IOC = itk::IOComponentEnum;
+    const IOC type = io->GetComponentType();
+    // Other types than int16 pass through a buffer of their own type first.
+    const std::size_t staged = type == IOC::SHORT ? 0 : (bytes + sizeof(Voxel) - 1) / sizeof(Voxel);
+    if (auto ok = detail::checkMemory(count + staged, path); !ok) return engine::makeError(ok.error());
+    try {
+      volume.voxels.resize(count);
+    } catch (const std::bad_alloc&) {
+      return engine::makeError("cannot import " + inQuotes(path) + ": not enough memory for " + std::to_string(count) +
+                               " voxels");
+    }
+    detail::ConversionStats stats;
+    if (type == IOC::SHORT) {
+      io->Read(volume.voxels.data());
+    } else {
+      std::unique_ptr<char[]> raw(new char[bytes]);
+      io->Read(raw.get());
+      if (!progress.report(0.8)) return detail::cancelledError(path);
+      Voxel* out = volume.voxels.data();
+      switch (type) {
+        case IOC::UCHAR:
+          convertBuffer<unsigned char>(raw.get(), count, out, stats);
+          break;
+        case IOC::CHAR:
+          convertBuffer<signed char>(raw.get(), count, out, stats);
+          break;
+        case IOC::USHORT:
+          convertBuffer<unsigned short>(raw.get(), count, out, stats);
+          break;
+        case IOC::UINT:
+          convertBuffer<unsigned int>(raw.get(), count, out, stats);
+          break;
+        case IOC::INT:
+          convertBuffer<int>(raw.get(), count, out, stats);
+          break;
+        case IOC::ULONG:
+          convertBuffer<unsigned long>(raw.get(), count, out, stats);
+          break;
+        case IOC::LONG:
+          convertBuffer<long>(raw.get(), count, out, stats);
+          break;
+        case IOC::ULONGLONG:
+          convertBuffer<unsigned long long>(raw.get(), count, out, stats);
+          break;
+        case IOC::LONGLONG:
+          convertBuffer<long long>(raw.get(), count, out, stats);
+          break;
+        case IOC::FLOAT:
+          convertBuffer<float>(raw.get(), count, out, stats);
+          break;
+        case IOC::DOUBLE:
+          convertBuffer<double>(raw.get(), count, out, stats);
+          break;
+        default:
+          return engine::makeError("cannot import " + inQuotes(path) + ": its voxel type (" +
+                                   itk::ImageIOBase::GetComponentTypeAsString(type) + ") is not supported");
+      }
+    }
+    detail::describeConversion(stats, count, report.warnings);
+  } catch (const itk::ExceptionObject& e) {
+    return engine::makeError("cannot import " + inQuotes(path) + " as " + kind + ": " + itkMessage(e));
+  } catch (const std::exception& e) {
+    return engine::makeError("cannot import " + inQuotes(path) + " as " + kind + ": " + e.what());
+  }
+  volume.metadata.sourcePath = path;
+  volume.metadata.sourceFormat = kind;
+  volume.metadata.warnings = report.warnings;
+  if (!progress.report(1.0)) return detail::cancelledError(path);
+  return result;
+}
+
+}  // namespace
+
+Result<ImportResult> importImageWithReport(const std::string& path, const ImportOptions& options) {
+  if (path.empty()) return engine::makeError("cannot import: no file or folder given");
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) {
+    return engine::makeError("cannot import " + inQuotes(path) + ": no such file or folder");
+  }
+  if (fs::is_directory(status)) return detail::importDicomFolder(path, options);
+  if (!fs::is_regular_file(status)) return engine::makeError("cannot import " + inQuotes(path) + ": not a regular file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) return engine::makeError("cannot import " + inQuotes(path) + ": " + ec.message());
+  if (size == 0) return engine::makeError("cannot import " + inQuotes(path) + ": the file is empty (0 bytes)");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) return engine::makeError("cannot import " + inQuotes(path) + ": it cannot be opened for reading");
+  }
+  std::string extension;
+  const Format format = formatOf(path, extension);
+  if (format == Format::Dicom || (format == Format::Unknown && detail::looksLikeDicom(path))) {
+    return detail::importDicomFile(path, options);
+  }
+  if (format == Format::Unknown) {
+    return engine::makeError("cannot import " + inQuotes(path) + ": unsupported file type" +
+                             (extension.empty() ? std::string(" (no extension, and not DICOM)")
+                                                : " '" + extension + "'") +
+                             "; NeedleSteer reads DICOM files and folders, .nrrd, .nhdr, .mha, .mhd, .nii and .nii.gz");
+  }
+  return importWithItk(path, format, options);
+}
+
+Result<Volume> importImage(const std::string& path, const ImportOptions& options) {
+  auto result = importImageWithReport(path, options);
+  if (!result) return engine::makeError(result.error());
+  return std::move(result.value().volume);
+}
+
+}  // namespace needlesteer::io
