@@ -36,6 +36,9 @@ Result<Scene> Scene::create(SceneDescription d) {
   s.base_.setTarget(d.needleBase);
   s.bindDistance_ = d.observationBindDistance;
   s.tissue_->setMode(d.tissueSolver);
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : d.mesh.nodes) box.extend(p);
+  s.sceneSize_ = std::max(box.diagonal().norm(), d.needle.length);
   s.solver_.setSettings(d.solver);
   return s;
 }
@@ -111,7 +114,21 @@ Result<StepReport> Scene::step() {
   report.times.constraintSolve = msSince(t0);
 
   t0 = Clock::now();
-  correctiveMotion(lambda_);
+  Eigen::VectorXd needleDx, tissueDx;
+  correctedIncrements(lambda_, needleDx, tissueDx);
+  // A step that moves anything by more than a tenth of the scene's size is a blow-up, not a motion.
+  if (!needleDx.allFinite() || !tissueDx.allFinite()) return fail("the corrective motion is not finite");
+  const double moveLimit = 0.1 * sceneSize_;
+  for (int n = 0; n < needle().nodeCount(); ++n)
+    if (needleDx.segment<3>(6 * n).norm() > moveLimit)
+      return fail("the needle node " + std::to_string(n) + " would move " +
+                  std::to_string(needleDx.segment<3>(6 * n).norm() * 1e3) + " mm in one step (divergence)");
+  for (int n = 0; n < tissue_->nodeCount(); ++n)
+    if (tissueDx.segment<3>(3 * n).norm() > moveLimit)
+      return fail("the tissue node " + std::to_string(n) + " would move " +
+                  std::to_string(tissueDx.segment<3>(3 * n).norm() * 1e3) + " mm in one step (divergence)");
+  needle_->model().applyIncrement(needleDx);
+  tissue_->applyIncrement(tissueDx);
   if (!tissue_->positions().allFinite()) return fail("the tissue positions are not finite");
   for (int i = 0; i < needle().nodeCount(); ++i)
     if (!needle().position(i).allFinite()) return fail("the needle positions are not finite");

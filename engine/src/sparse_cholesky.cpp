@@ -9,11 +9,17 @@ namespace needlesteer::engine {
 struct SparseCholesky::Impl {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
-  // Workspaces kept between solves so that a control step does not allocate (cholmod_solve2).
-  mutable cholmod_dense* x = nullptr;
-  mutable cholmod_dense* y = nullptr;
-  mutable cholmod_dense* e = nullptr;
-  mutable cholmod_dense* tmp = nullptr;
+  // Workspaces kept between solves so that a control step does not allocate (cholmod_solve2). One set
+  // per kind of solve: they differ in width (1 column for the free motion, one per constraint row for
+  // the compliance), and a shared set would be reallocated, megabytes at a time, on every call.
+  struct Workspace {
+    cholmod_dense* x = nullptr;
+    cholmod_dense* y = nullptr;
+    cholmod_dense* e = nullptr;
+  };
+  enum Kind { kSolve, kPermute, kLower, kUpper, kUnpermute, kKinds };
+  mutable Workspace work[kKinds];
+  mutable Eigen::MatrixXd permuted;
   int n = 0;
   bool numeric = false;
 
@@ -24,7 +30,8 @@ struct SparseCholesky::Impl {
     common.print = 0;
   }
   ~Impl() {
-    for (cholmod_dense** d : {&x, &y, &e, &tmp}) cholmod_free_dense(d, &common);
+    for (Workspace& w : work)
+      for (cholmod_dense** d : {&w.x, &w.y, &w.e}) cholmod_free_dense(d, &common);
     if (factor) cholmod_free_factor(&factor, &common);
     cholmod_finish(&common);
   }
@@ -58,12 +65,13 @@ struct SparseCholesky::Impl {
     return d;
   }
 
-  void run(int sys, const Eigen::MatrixXd& b, Eigen::MatrixXd& out, cholmod_dense** target) const {
+  void run(int sys, Kind kind, const Eigen::MatrixXd& b, Eigen::MatrixXd& out) const {
     cholmod_dense bv = view(b);
     auto& c = const_cast<cholmod_common&>(common);
-    cholmod_solve2(sys, factor, &bv, nullptr, target, nullptr, &y, &e, &c);
+    Workspace& w = work[kind];
+    cholmod_solve2(sys, factor, &bv, nullptr, &w.x, nullptr, &w.y, &w.e, &c);
     out.resize(b.rows(), b.cols());
-    std::copy_n(static_cast<const double*>((*target)->x), out.size(), out.data());
+    std::copy_n(static_cast<const double*>(w.x->x), out.size(), out.data());
   }
 };
 
@@ -103,19 +111,17 @@ bool SparseCholesky::factorized() const { return impl_->numeric; }
 int SparseCholesky::size() const { return impl_->n; }
 
 void SparseCholesky::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
-  impl_->run(CHOLMOD_A, b, x, &impl_->x);
+  impl_->run(CHOLMOD_A, Impl::kSolve, b, x);
 }
 
 void SparseCholesky::solveHalf(const Eigen::MatrixXd& b, Eigen::MatrixXd& y) const {
-  Eigen::MatrixXd permuted;
-  impl_->run(CHOLMOD_P, b, permuted, &impl_->tmp);
-  impl_->run(CHOLMOD_L, permuted, y, &impl_->x);
+  impl_->run(CHOLMOD_P, Impl::kPermute, b, impl_->permuted);
+  impl_->run(CHOLMOD_L, Impl::kLower, impl_->permuted, y);
 }
 
 void SparseCholesky::solveHalfBack(const Eigen::MatrixXd& y, Eigen::MatrixXd& x) const {
-  Eigen::MatrixXd z;
-  impl_->run(CHOLMOD_Lt, y, z, &impl_->tmp);
-  impl_->run(CHOLMOD_Pt, z, x, &impl_->x);
+  impl_->run(CHOLMOD_Lt, Impl::kUpper, y, impl_->permuted);
+  impl_->run(CHOLMOD_Pt, Impl::kUnpermute, impl_->permuted, x);
 }
 
 long SparseCholesky::factorNonZeros() const {

@@ -155,7 +155,9 @@ void TissueSystem::compliance(const RowMatrix& hv, Eigen::MatrixXd& wv) {
     for (int node = 0; node < nodeCount(); ++node)
       if (fixed_[static_cast<size_t>(node)]) h.middleRows<3>(3 * node).setZero();
     chol_.solveHalf(h, half_);
-    wv.noalias() = half_.transpose() * half_;
+    wv.setZero(half_.cols(), half_.cols());
+    wv.selfadjointView<Eigen::Lower>().rankUpdate(half_.transpose());  // YᵀY, half the flops
+    wv = wv.selfadjointView<Eigen::Lower>();
     return;
   }
   // Warped: W_v = (H_v R̄) A₀⁻¹ (H_v R̄)ᵀ restricted to the nodes H_v touches.

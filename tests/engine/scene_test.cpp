@@ -204,6 +204,21 @@ TEST(SceneState, DivergingStepIsRolledBackAndReported) {
   EXPECT_TRUE(s->step().ok());
 }
 
+TEST(SceneState, BlowUpIsDetectedAndRolledBack) {
+  auto d = coarseScene();
+  auto s = ne::Scene::create(d);
+  ASSERT_TRUE(s.ok()) << s.error();
+  const Eigen::Matrix3Xd before = s->needle().positions();
+  // A 1 kN tip load on a 21-gauge needle: the linearised step throws the tip metres away.
+  Eigen::VectorXd load = Eigen::VectorXd::Zero(s->needle().dofCount());
+  load[6 * (s->needle().nodeCount() - 1) + 1] = 1000.0;
+  s->setNeedleLoads(load);
+  auto r = s->step();
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("divergence"), std::string::npos) << r.error();
+  EXPECT_EQ((s->needle().positions() - before).cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(SceneInput, BadParametersAreNamed) {
   auto d = coarseScene();
   d.insertion.axialResistance = 1.5;

@@ -113,6 +113,7 @@ class Scene {
   std::unique_ptr<ObservationConstraints> observations_;
   RobotBaseConstraint base_;
   double bindDistance_ = 0.02;
+  double sceneSize_ = 1.0;  // [m], for the blow-up check of a step
   GaussSeidelSolver solver_;
   ConstraintRows rows_;
   int baseRow_ = 0;
