@@ -97,12 +97,13 @@ Command importCommand() {
       return kExitOk;
     }
     std::cout << path << " (" << r.format << (v.modality.empty() ? "" : ", " + v.modality) << ")\n"
-              << std::setprecision(6) << "  size      " << v.size[0] << " × " << v.size[1] << " × " << v.size[2]
-              << " voxels\n  spacing   " << v.spacing[0] << ", " << v.spacing[1] << ", " << v.spacing[2]
-              << " mm\n  origin    " << v.origin[0] << ", " << v.origin[1] << ", " << v.origin[2]
-              << " mm (LPS)\n  direction";
+              << std::setprecision(6) << "  size      " << v.size[0] << " × " << v.size[1] << " × "
+              << v.size[2] << " voxels\n  spacing   " << v.spacing[0] << ", " << v.spacing[1] << ", "
+              << v.spacing[2] << " mm\n  origin    " << v.origin[0] << ", " << v.origin[1] << ", "
+              << v.origin[2] << " mm (LPS)\n  direction";
     for (int c = 0; c < 3; ++c) {
-      std::cout << (c ? " | " : " ") << v.direction[c] << ", " << v.direction[3 + c] << ", " << v.direction[6 + c];
+      std::cout << (c ? " | " : " ") << v.direction[c] << ", " << v.direction[3 + c] << ", "
+                << v.direction[6 + c];
     }
     std::cout << "\n  values    " << lo << " … " << hi << '\n';
     if (!v.metadata.seriesUid.empty()) std::cout << "  series    " << v.metadata.seriesUid << '\n';

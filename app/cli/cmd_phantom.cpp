@@ -62,7 +62,9 @@ Command phantomCommand() {
     const auto [lo, hi] = v.valueRange();
     nlohmann::json j;
     j["out"] = *out;
-    j["files"] = {{"nrrd", files->nrrd}, {"dicom", files->dicomFolder}, {"dicom_files", files->dicomFiles},
+    j["files"] = {{"nrrd", files->nrrd},
+                  {"dicom", files->dicomFolder},
+                  {"dicom_files", files->dicomFiles},
                   {"ground_truth", files->groundTruth}};
     j["size"] = v.size;
     j["spacing_mm"] = v.spacing;
@@ -79,7 +81,8 @@ Command phantomCommand() {
       std::cout << j.dump(2) << '\n';
     } else {
       std::cout << "Demo phantom (seed " << options.seed << "): " << v.size[0] << " × " << v.size[1] << " × "
-                << v.size[2] << " voxels of " << v.spacing[0] << " mm, values " << lo << " … " << hi << " HU\n";
+                << v.size[2] << " voxels of " << v.spacing[0] << " mm, values " << lo << " … " << hi
+                << " HU\n";
       if (!files->nrrd.empty()) std::cout << "  NRRD          " << files->nrrd << '\n';
       if (!files->dicomFolder.empty()) {
         std::cout << "  DICOM series  " << files->dicomFolder << " (" << files->dicomFiles << " files)\n";

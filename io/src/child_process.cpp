@@ -163,6 +163,11 @@ ChildExit runInChildProcess(const std::function<void(ChildChannel&)>& child,
     ::close(fds[0]);
     ::signal(SIGPIPE, SIG_IGN);
     if (errFile) ::dup2(::fileno(errFile), STDERR_FILENO);
+    // Keep only stdin/out/err and our pipe: an inherited write end of another import's pipe would delay
+    // that import's end-of-data until this child exits.
+    const unsigned keep = static_cast<unsigned>(fds[1]);
+    if (keep > 3) ::close_range(3, keep - 1, 0);
+    ::close_range(keep + 1, ~0U, 0);
     int code = 0;
     try {
       ChildChannel channel(fds[1]);
@@ -222,7 +227,8 @@ std::string describeChildFailure(const ChildExit& exit) {
     text = "GDCM crashed (" + signalName + ")";
   }
   const std::string& d = exit.diagnostics;
-  // glibc: "prog: src/file.cxx:591: signature: Assertion `expr' failed." → "assertion `expr' failed (file.cxx:591)"
+  // glibc: "prog: src/file.cxx:591: signature: Assertion `expr' failed." → "assertion `expr' failed
+  // (file.cxx:591)"
   const std::size_t a = d.find("Assertion `");
   if (a != std::string::npos) {
     std::string where;

@@ -55,10 +55,10 @@ class ParentChannel {
 };
 
 struct ChildExit {
-  bool started = false;     // false: fork or pipe failed (see `error`)
+  bool started = false;  // false: fork or pipe failed (see `error`)
   bool exitedNormally = false;
-  int exitCode = 0;         // when it exited normally
-  int signal = 0;           // the signal that ended it otherwise (SIGABRT: a failed assertion)
+  int exitCode = 0;  // when it exited normally
+  int signal = 0;    // the signal that ended it otherwise (SIGABRT: a failed assertion)
   bool stoppedByParent = false;
   std::string diagnostics;  // the end of what it wrote on stderr (an assertion message...)
   std::string error;

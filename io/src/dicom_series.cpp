@@ -57,11 +57,13 @@ enum TagId : int {
 };
 
 const std::array<gdcm::Tag, kTagCount> kTags = {
-    gdcm::Tag(0x0020, 0x000e), gdcm::Tag(0x0020, 0x000d), gdcm::Tag(0x0010, 0x0010), gdcm::Tag(0x0010, 0x0020),
-    gdcm::Tag(0x0008, 0x1030), gdcm::Tag(0x0008, 0x0020), gdcm::Tag(0x0008, 0x103e), gdcm::Tag(0x0020, 0x0011),
-    gdcm::Tag(0x0008, 0x0060), gdcm::Tag(0x0008, 0x0070), gdcm::Tag(0x0008, 0x0016), gdcm::Tag(0x0020, 0x0032),
-    gdcm::Tag(0x0020, 0x0037), gdcm::Tag(0x0020, 0x0013), gdcm::Tag(0x0028, 0x0010), gdcm::Tag(0x0028, 0x0011),
-    gdcm::Tag(0x0028, 0x0008), gdcm::Tag(0x0028, 0x0030), gdcm::Tag(0x0018, 0x0050), gdcm::Tag(0x0028, 0x0002)};
+    gdcm::Tag(0x0020, 0x000e), gdcm::Tag(0x0020, 0x000d), gdcm::Tag(0x0010, 0x0010),
+    gdcm::Tag(0x0010, 0x0020), gdcm::Tag(0x0008, 0x1030), gdcm::Tag(0x0008, 0x0020),
+    gdcm::Tag(0x0008, 0x103e), gdcm::Tag(0x0020, 0x0011), gdcm::Tag(0x0008, 0x0060),
+    gdcm::Tag(0x0008, 0x0070), gdcm::Tag(0x0008, 0x0016), gdcm::Tag(0x0020, 0x0032),
+    gdcm::Tag(0x0020, 0x0037), gdcm::Tag(0x0020, 0x0013), gdcm::Tag(0x0028, 0x0010),
+    gdcm::Tag(0x0028, 0x0011), gdcm::Tag(0x0028, 0x0008), gdcm::Tag(0x0028, 0x0030),
+    gdcm::Tag(0x0018, 0x0050), gdcm::Tag(0x0028, 0x0002)};
 
 struct FileHeader {
   enum class State { Parsed, NotParsed, Crashed };
@@ -200,15 +202,18 @@ Result<std::vector<FileHeader>> scanHeaders(const std::vector<std::string>& file
             if (!channel.str(h.gdcmLog)) return true;
             if (!ok) {
               const auto messages = gdcmMessages(h.gdcmLog);
-              h.problem = messages.empty() ? "GDCM cannot parse it" : "GDCM cannot parse it: " + messages.back();
+              h.problem =
+                  messages.empty() ? "GDCM cannot parse it" : "GDCM cannot parse it: " + messages.back();
             }
             headers[index] = std::move(h);
             received = index + 1;
-            if (!progress.report(static_cast<double>(received) / static_cast<double>(files.size()))) return false;
+            if (!progress.report(static_cast<double>(received) / static_cast<double>(files.size())))
+              return false;
           }
         });
     if (exit.stoppedByParent || progress.cancelledFlag()) return cancelledError(what);
-    if (!exit.started) return engine::makeError("cannot read the DICOM headers of " + inQuotes(what) + ": " + exit.error);
+    if (!exit.started)
+      return engine::makeError("cannot read the DICOM headers of " + inQuotes(what) + ": " + exit.error);
     if (received < files.size()) {
       headers[received].state = FileHeader::State::Crashed;
       headers[received].problem = describeChildFailure(exit) + " while parsing it (a malformed DICOM file)";
@@ -252,8 +257,8 @@ bool orthonormalFrame(const std::vector<double>& cosines, Vec3& row, Vec3& col, 
 }
 
 struct Ordering {
-  std::vector<std::size_t> order;   // indices into the series' headers, in slice order
-  std::vector<double> positions;    // along the normal, in slice order; empty when unknown
+  std::vector<std::size_t> order;  // indices into the series' headers, in slice order
+  std::vector<double> positions;   // along the normal, in slice order; empty when unknown
   bool byPosition = false;
 };
 
@@ -275,7 +280,8 @@ Ordering orderSlices(const std::vector<const FileHeader*>& files) {
     s[i] = dot({p[0], p[1], p[2]}, normal);
   }
   if (havePositions) {
-    std::stable_sort(o.order.begin(), o.order.end(), [&](std::size_t a, std::size_t b) { return s[a] < s[b]; });
+    std::stable_sort(o.order.begin(), o.order.end(),
+                     [&](std::size_t a, std::size_t b) { return s[a] < s[b]; });
     for (std::size_t i : o.order) o.positions.push_back(s[i]);
     o.byPosition = true;
   } else {
@@ -293,11 +299,8 @@ std::string fileName(const std::string& path) { return fs::path(path).filename()
 
 std::string mm(double v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  std::string s = buf;
-  while (s.size() > 1 && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
+  std::snprintf(buf, sizeof buf, "%.6g", std::abs(v) < 5e-7 ? 0.0 : v);
+  return buf;
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -327,14 +330,14 @@ std::string decodeInChild(const std::string& file, int rows, int cols, int frame
   const int nframes = image.GetNumberOfDimensions() == 3 ? static_cast<int>(dims[2]) : 1;
   if (static_cast<int>(dims[0]) != cols || static_cast<int>(dims[1]) != rows || nframes != frames) {
     return "its image is " + std::to_string(dims[0]) + "×" + std::to_string(dims[1]) + "×" +
-           std::to_string(nframes) + ", its header says " + std::to_string(cols) + "×" + std::to_string(rows) +
-           "×" + std::to_string(frames);
+           std::to_string(nframes) + ", its header says " + std::to_string(cols) + "×" +
+           std::to_string(rows) + "×" + std::to_string(frames);
   }
   const gdcm::PixelFormat& pf = image.GetPixelFormat();
   if (pf.GetSamplesPerPixel() != 1 ||
       image.GetPhotometricInterpretation() == gdcm::PhotometricInterpretation::PALETTE_COLOR) {
-    return "it is a colour image (" + std::string(gdcm::PhotometricInterpretation::GetPIString(
-                                          image.GetPhotometricInterpretation())) +
+    return "it is a colour image (" +
+           std::string(gdcm::PhotometricInterpretation::GetPIString(image.GetPhotometricInterpretation())) +
            "); only greyscale images can be imported";
   }
   const std::size_t count = static_cast<std::size_t>(rows) * cols * frames;
@@ -345,7 +348,8 @@ std::string decodeInChild(const std::string& file, int rows, int cols, int frame
            std::string(gdcm::TransferSyntax::GetTSString(image.GetTransferSyntax())) + ")";
   }
   if (log.str().find("Incomplete Pixel Data") != std::string::npos) {
-    return "it is truncated: its pixel data ends before the " + std::to_string(length) + " bytes its header announces";
+    return "it is truncated: its pixel data ends before the " + std::to_string(length) +
+           " bytes its header announces";
   }
   record.slope = image.GetSlope();
   record.intercept = image.GetIntercept();
@@ -382,15 +386,16 @@ std::string decodeInChild(const std::string& file, int rows, int cols, int frame
   } else if (type == ST::FLOAT64 && need(8)) {
     convertToHu<double>(in, count, s, b, out.data(), record.stats);
   } else {
-    std::ostringstream t;
-    t << pf;
-    return "its pixel format (" + trim(t.str()) + ", " + std::to_string(length) + " bytes for " +
+    return "its pixel format (BitsAllocated " + std::to_string(pf.GetBitsAllocated()) + ", BitsStored " +
+           std::to_string(pf.GetBitsStored()) + ", PixelRepresentation " +
+           std::to_string(pf.GetPixelRepresentation()) + ", " + std::to_string(length) + " bytes for " +
            std::to_string(count) + " values) is not supported";
   }
   return {};
 }
 
-void readInChild(ChildChannel& channel, const std::vector<std::string>& files, int rows, int cols, int frames) {
+void readInChild(ChildChannel& channel, const std::vector<std::string>& files, int rows, int cols,
+                 int frames) {
   std::ostringstream log;
   silenceGdcmInto(log);
   // As ITK does: apply Rescale Slope/Intercept whatever the modality (GDCM otherwise ignores it for MR).
@@ -421,8 +426,9 @@ void readInChild(ChildChannel& channel, const std::vector<std::string>& files, i
 }
 
 // Reads `files` (already in slice order) into `volume.voxels` (allocated, rows·cols·frames per file).
-Result<std::vector<SliceRecord>> readSlices(const std::vector<std::string>& files, int rows, int cols, int frames,
-                                            Volume& volume, Progress progress, const std::string& what) {
+Result<std::vector<SliceRecord>> readSlices(const std::vector<std::string>& files, int rows, int cols,
+                                            int frames, Volume& volume, Progress progress,
+                                            const std::string& what) {
   std::vector<SliceRecord> records(files.size());
   const std::size_t perFile = static_cast<std::size_t>(rows) * cols * frames;
   std::size_t received = 0;
@@ -459,7 +465,8 @@ Result<std::vector<SliceRecord>> readSlices(const std::vector<std::string>& file
                channel.bytes(volume.voxels.data() + perFile * index, perFile * sizeof(Voxel));
           if (!ok) return true;
           received = index + 1;
-          if (!progress.report(static_cast<double>(received) / static_cast<double>(files.size()))) return false;
+          if (!progress.report(static_cast<double>(received) / static_cast<double>(files.size())))
+            return false;
         }
       });
   if (exit.started && !allocated) {
@@ -468,10 +475,11 @@ Result<std::vector<SliceRecord>> readSlices(const std::vector<std::string>& file
   }
   if (exit.stoppedByParent || progress.cancelledFlag()) return cancelledError(what);
   if (!exit.started) return engine::makeError("cannot read " + inQuotes(what) + ": " + exit.error);
-  if (!failure.empty()) return engine::makeError("cannot import " + inQuotes(files[failedIndex]) + ": " + failure);
+  if (!failure.empty())
+    return engine::makeError("cannot import " + inQuotes(files[failedIndex]) + ": " + failure);
   if (received < files.size()) {
-    return engine::makeError("cannot import " + inQuotes(files[received]) + ": " + describeChildFailure(exit) +
-                             " while decoding it (a malformed DICOM file)");
+    return engine::makeError("cannot import " + inQuotes(files[received]) + ": " +
+                             describeChildFailure(exit) + " while decoding it (a malformed DICOM file)");
   }
   return records;
 }
@@ -527,7 +535,8 @@ struct FolderScan {
 Result<FolderScan> scanFolder(const std::string& folder, bool recursive, Progress progress) {
   std::error_code ec;
   const fs::file_status status = fs::status(folder, ec);
-  if (ec || !fs::exists(status)) return engine::makeError("cannot open folder " + inQuotes(folder) + ": no such folder");
+  if (ec || !fs::exists(status))
+    return engine::makeError("cannot open folder " + inQuotes(folder) + ": no such folder");
   if (!fs::is_directory(status)) return engine::makeError(inQuotes(folder) + " is not a folder");
   std::vector<std::string> candidates;
   FolderScan result;
@@ -543,9 +552,11 @@ Result<FolderScan> scanFolder(const std::string& folder, bool recursive, Progres
   };
   const auto options = fs::directory_options::skip_permission_denied;
   if (recursive) {
-    for (fs::recursive_directory_iterator it(folder, options, ec), end; !ec && it != end; it.increment(ec)) consider(*it);
+    for (fs::recursive_directory_iterator it(folder, options, ec), end; !ec && it != end; it.increment(ec))
+      consider(*it);
   } else {
-    for (fs::directory_iterator it(folder, options, ec), end; !ec && it != end; it.increment(ec)) consider(*it);
+    for (fs::directory_iterator it(folder, options, ec), end; !ec && it != end; it.increment(ec))
+      consider(*it);
   }
   if (ec) return engine::makeError("cannot list folder " + inQuotes(folder) + ": " + ec.message());
   std::sort(candidates.begin(), candidates.end());
@@ -592,24 +603,26 @@ Result<ImportResult> importSeries(const std::vector<const FileHeader*>& files, c
   const int rows = parseInt(first[kRows], 0);
   const int cols = parseInt(first[kColumns], 0);
   if (rows <= 0 || cols <= 0) {
-    return engine::makeError("cannot import " + inQuotes(first.file) + ": its image size (" + first[kColumns] + "×" +
-                             first[kRows] + ") is not valid");
+    return engine::makeError("cannot import " + inQuotes(first.file) + ": its image size (" +
+                             first[kColumns] + "×" + first[kRows] + ") is not valid");
   }
   const int frames = std::max(1, parseInt(first[kFrames], 1));
   if (parseInt(first[kSamplesPerPixel], 1) != 1) {
     return engine::makeError("cannot import " + inQuotes(first.file) + ": it is a colour image (" +
-                             first[kSamplesPerPixel] + " samples per pixel); only greyscale images can be imported");
+                             first[kSamplesPerPixel] +
+                             " samples per pixel); only greyscale images can be imported");
   }
   if (!singleFile) {
     for (const FileHeader* f : files) {
       if (parseInt((*f)[kRows], 0) != rows || parseInt((*f)[kColumns], 0) != cols) {
-        return engine::makeError("cannot import series " + first[kSeriesUid] + " from " + inQuotes(source) + ": " +
-                                 inQuotes(f->file) + " is " + (*f)[kColumns] + "×" + (*f)[kRows] + " pixels, " +
-                                 inQuotes(first.file) + " is " + std::to_string(cols) + "×" + std::to_string(rows));
+        return engine::makeError("cannot import series " + first[kSeriesUid] + " from " + inQuotes(source) +
+                                 ": " + inQuotes(f->file) + " is " + (*f)[kColumns] + "×" + (*f)[kRows] +
+                                 " pixels, " + inQuotes(first.file) + " is " + std::to_string(cols) + "×" +
+                                 std::to_string(rows));
       }
       if (parseInt((*f)[kFrames], 1) > 1) {
-        return engine::makeError("cannot import series " + first[kSeriesUid] + " from " + inQuotes(source) + ": " +
-                                 inQuotes(f->file) + " holds " + (*f)[kFrames] +
+        return engine::makeError("cannot import series " + first[kSeriesUid] + " from " + inQuotes(source) +
+                                 ": " + inQuotes(f->file) + " holds " + (*f)[kFrames] +
                                  " frames; import multi-frame files one by one");
       }
     }
@@ -639,8 +652,9 @@ Result<ImportResult> importSeries(const std::vector<const FileHeader*>& files, c
   double nominal = 0.0;
   if (!singleFile && n > 1) {
     if (!ordering.byPosition) {
-      report.warnings.push_back("the slices have no usable ImagePositionPatient/ImageOrientationPatient: they are "
-                                "stacked in InstanceNumber order with the slice thickness as spacing");
+      report.warnings.push_back(
+          "the slices have no usable ImagePositionPatient/ImageOrientationPatient: they are "
+          "stacked in InstanceNumber order with the slice thickness as spacing");
     } else {
       const auto& s = ordering.positions;
       std::vector<double> d(n - 1);
@@ -679,8 +693,9 @@ Result<ImportResult> importSeries(const std::vector<const FileHeader*>& files, c
                                     " mm apart, so the slices after the gap are " + mm(d[i] - nominal) +
                                     " mm from their true place");
         } else {
-          report.warnings.push_back("uneven slice spacing: " + mm(d[i]) + " mm" + where + " where the others are " +
-                                    mm(nominal) + " mm apart; the volume uses " + mm(nominal) + " mm");
+          report.warnings.push_back("uneven slice spacing: " + mm(d[i]) + " mm" + where +
+                                    " where the others are " + mm(nominal) + " mm apart; the volume uses " +
+                                    mm(nominal) + " mm");
         }
       }
       // Slices should lie along the normal; a sideways drift (gantry tilt) is not representable.
@@ -695,8 +710,9 @@ Result<ImportResult> importSeries(const std::vector<const FileHeader*>& files, c
           drift = std::max(drift, norm(minus(off, scaled(normal, dot(off, normal)))));
         }
         if (drift > 0.01) {
-          report.warnings.push_back("the slices shift sideways by up to " + mm(drift) +
-                                    " mm from one to the next (a tilted gantry?); the volume ignores the shift");
+          report.warnings.push_back(
+              "the slices shift sideways by up to " + mm(drift) +
+              " mm from one to the next (a tilted gantry?); the volume ignores the shift");
         }
       }
       if (!report.gaps.empty() && options.rejectUnevenSpacing) {
@@ -723,10 +739,10 @@ Result<ImportResult> importSeries(const std::vector<const FileHeader*>& files, c
     return engine::makeError("cannot import " + inQuotes(ordered.front()) +
                              ": its ImageOrientationPatient is degenerate");
   }
-  for (int r = 0; r < 3; ++r) {
-    volume.direction[3 * r + 0] = row[r];
-    volume.direction[3 * r + 1] = col[r];
-    volume.direction[3 * r + 2] = normal[r];
+  for (int r = 0; r < 3; ++r) {  // (+ 0.0 turns −0 into 0)
+    volume.direction[3 * r + 0] = row[r] + 0.0;
+    volume.direction[3 * r + 1] = col[r] + 0.0;
+    volume.direction[3 * r + 2] = normal[r] + 0.0;
   }
   volume.origin = r0.origin;
   volume.spacing = {r0.spacing[0], r0.spacing[1], r0.spacing[2]};
@@ -741,8 +757,9 @@ Result<ImportResult> importSeries(const std::vector<const FileHeader*>& files, c
     if (thickness > 0) volume.spacing[2] = thickness;
   }
   if (!(volume.spacing[0] > 0) || !(volume.spacing[1] > 0) || !(volume.spacing[2] > 0)) {
-    return engine::makeError("cannot import " + inQuotes(source) + ": its pixel spacing (" + mm(volume.spacing[0]) +
-                             ", " + mm(volume.spacing[1]) + ", " + mm(volume.spacing[2]) + " mm) is not valid");
+    return engine::makeError("cannot import " + inQuotes(source) + ": its pixel spacing (" +
+                             mm(volume.spacing[0]) + ", " + mm(volume.spacing[1]) + ", " +
+                             mm(volume.spacing[2]) + " mm) is not valid");
   }
   // Warnings about values and from GDCM.
   ConversionStats stats;
@@ -755,14 +772,17 @@ Result<ImportResult> importSeries(const std::vector<const FileHeader*>& files, c
     if (r.slope != r0.slope || r.intercept != r0.intercept) ++rescaleDiffers;
   }
   if (rescaleDiffers > 0) {
-    report.warnings.push_back("the rescale slope/intercept differs between slices (" + std::to_string(rescaleDiffers) +
-                              " of " + std::to_string(records->size()) +
+    report.warnings.push_back("the rescale slope/intercept differs between slices (" +
+                              std::to_string(rescaleDiffers) + " of " + std::to_string(records->size()) +
                               " differ from the first); each slice was rescaled with its own");
   }
-  describeConversion(stats, volume.voxelCount(), report.warnings);
+  if (auto ok = describeConversion(stats, volume.voxelCount(), source, report.warnings); !ok) {
+    return engine::makeError(ok.error());
+  }
   for (const auto& [message, where] : gdcmWarnings) {
     report.warnings.push_back("GDCM: " + message + " (" + inQuotes(fileName(where.front())) +
-                              (where.size() > 1 ? " and " + std::to_string(where.size() - 1) + " more" : "") + ")");
+                              (where.size() > 1 ? " and " + std::to_string(where.size() - 1) + " more" : "") +
+                              ")");
   }
   fillMetadata(first, volume.metadata, volume.modality);
   volume.metadata.sourcePath = source;
@@ -809,7 +829,8 @@ Result<ImportResult> importDicomFolder(const std::string& folder, const ImportOp
       if (s.seriesUid == options.seriesUid) chosen = &s;
     }
     if (!chosen) {
-      std::string text = "series " + options.seriesUid + " is not in folder " + inQuotes(folder) + "; it holds:";
+      std::string text =
+          "series " + options.seriesUid + " is not in folder " + inQuotes(folder) + "; it holds:";
       for (const auto& s : series) text += "\n  " + describeSeries(s);
       return engine::makeError(text);
     }
@@ -821,7 +842,8 @@ Result<ImportResult> importDicomFolder(const std::string& folder, const ImportOp
   } else {
     chosen = &series.front();
   }
-  auto result = importSeries(fsn.bySeries.at(chosen->seriesUid), folder, false, options, progress.phase(0.1, 1.0));
+  auto result =
+      importSeries(fsn.bySeries.at(chosen->seriesUid), folder, false, options, progress.phase(0.1, 1.0));
   if (!result) return result;
   ImportResult out = std::move(result).value();
   out.report.seriesFound = series;
@@ -842,12 +864,13 @@ Result<ImportResult> importDicomFile(const std::string& file, const ImportOption
     return engine::makeError("cannot import " + inQuotes(file) + ": " + h.problem);
   }
   if (h.state == FileHeader::State::NotParsed) {
-    return engine::makeError("cannot import " + inQuotes(file) + ": it is not a DICOM file (" + h.problem + ")");
+    return engine::makeError("cannot import " + inQuotes(file) + ": it is not a DICOM file (" + h.problem +
+                             ")");
   }
   if (!h.isImage()) {
     return engine::makeError("cannot import " + inQuotes(file) + ": it is a DICOM file without an image (" +
-                             sopClassName(h[kSopClass].empty() ? h.mediaStorage : h[kSopClass]) + (h[kModality].empty() ? "" : ", modality " + h[kModality]) +
-                             ")");
+                             sopClassName(h[kSopClass].empty() ? h.mediaStorage : h[kSopClass]) +
+                             (h[kModality].empty() ? "" : ", modality " + h[kModality]) + ")");
   }
   auto result = importSeries({&h}, file, true, options, progress.phase(0.05, 1.0));
   if (!result) return result;
@@ -872,8 +895,9 @@ Result<std::vector<DicomSeriesInfo>> findDicomSeries(const std::string& folder, 
   auto scan = scanDicomFolder(folder, options);
   if (!scan) return engine::makeError(scan.error());
   if (scan->series.empty()) {
-    std::string text = "no DICOM image series in folder '" + folder + "' (" + std::to_string(scan->filesExamined) +
-                       " files examined, " + std::to_string(scan->filesNotDicom) + " not DICOM)";
+    std::string text = "no DICOM image series in folder '" + folder + "' (" +
+                       std::to_string(scan->filesExamined) + " files examined, " +
+                       std::to_string(scan->filesNotDicom) + " not DICOM)";
     for (const std::string& w : scan->warnings) text += "\n  " + w;
     return engine::makeError(text);
   }

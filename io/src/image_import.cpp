@@ -5,12 +5,16 @@
 #include <itkMetaImageIO.h>
 #include <itkNiftiImageIO.h>
 #include <itkNrrdImageIO.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "import_detail.hpp"
@@ -21,7 +25,8 @@ namespace needlesteer::io {
 
 namespace detail {
 
-void describeConversion(const ConversionStats& stats, std::size_t voxelCount, std::vector<std::string>& warnings) {
+Status describeConversion(const ConversionStats& stats, std::size_t voxelCount, const std::string& path,
+                          std::vector<std::string>& warnings) {
   const auto fraction = [&](std::int64_t n) {
     std::ostringstream s;
     s.precision(3);
@@ -36,9 +41,15 @@ void describeConversion(const ConversionStats& stats, std::size_t voxelCount, st
                        ") were not integers and were rounded (by up to " + s.str() + ")");
   }
   if (stats.clamped > 0) {
-    warnings.push_back(std::to_string(stats.clamped) + " voxel values (" + fraction(stats.clamped) +
-                       ") lay outside −32768…32767 (or were not numbers) and were clamped");
+    const std::string what = std::to_string(stats.clamped) + " voxel values (" + fraction(stats.clamped) +
+                             ") lie outside −32768…32767 (or are not numbers)";
+    if (static_cast<double>(stats.clamped) > 0.01 * static_cast<double>(voxelCount)) {
+      return engine::makeError("cannot import '" + path + "': " + what +
+                               ", the range NeedleSteer stores: is it a CT in Hounsfield units?");
+    }
+    warnings.push_back(what + " and were clamped");
   }
+  return Status::success();
 }
 
 Status checkMemory(std::size_t voxelCount, const std::string& path) {
@@ -70,7 +81,8 @@ namespace {
 std::string inQuotes(const std::string& path) { return "'" + path + "'"; }
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
 }
 
@@ -111,10 +123,149 @@ const char* formatName(Format f) {
   return "unknown";
 }
 
+// ITK's description without "ITK ERROR: NrrdImageIO(0x…): "; for teem's multi-line reports, the last,
+// most specific line ("_nrrdEncodingRaw_read: fread got only 30000 … not 56797").
 std::string itkMessage(const itk::ExceptionObject& e) {
   std::string d = e.GetDescription();
-  while (!d.empty() && (d.back() == '\n' || d.back() == ' ')) d.pop_back();
-  return d.empty() ? std::string(e.what()) : d;
+  if (d.empty()) d = e.what();
+  std::vector<std::string> lines;
+  std::stringstream in(d);
+  std::string line;
+  while (std::getline(in, line)) {
+    while (!line.empty() && (line.back() == ' ' || line.back() == '\r')) line.pop_back();
+    if (!line.empty()) lines.push_back(line);
+  }
+  if (lines.empty()) return "unknown error";
+  std::string text = lines.size() > 1 ? lines.back() : lines.front();
+  for (const char* prefix : {"ITK ERROR: ", "itk::ERROR: "}) {
+    if (text.rfind(prefix, 0) == 0) {
+      const std::size_t close = text.find("): ");
+      text = close == std::string::npos ? text.substr(std::strlen(prefix)) : text.substr(close + 3);
+    }
+  }
+  if (text.rfind('[', 0) == 0 && text.find("] ") != std::string::npos)
+    text = text.substr(text.find("] ") + 2);
+  const std::size_t colon = text.find(": ");
+  if (colon != std::string::npos && text.substr(0, colon).find(' ') == std::string::npos &&
+      (text[0] == '_' || std::islower(static_cast<unsigned char>(text[0])))) {
+    text = text.substr(colon + 2);  // teem's function name
+  }
+  return text;
+}
+
+// MetaIO reports a short or corrupt data file on std::cerr and reads on regardless: listen to it while
+// reading. (Process-wide: text other threads write to std::cerr meanwhile goes to the message too.)
+class CerrCapture {
+ public:
+  CerrCapture() : previous_(std::cerr.rdbuf(buffer_.rdbuf())) {}
+  ~CerrCapture() { std::cerr.rdbuf(previous_); }
+  std::string text() const { return buffer_.str(); }
+
+ private:
+  std::ostringstream buffer_;
+  std::streambuf* previous_;
+};
+
+std::string oneLine(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  }
+  std::string out;
+  for (char c : text) {
+    if (c == ' ' && (out.empty() || out.back() == ' ')) continue;
+    out += c;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+// For uncompressed MetaImage data: the bytes the data file holds, or −1 when that cannot be told.
+long long metaImageDataBytes(itk::MetaImageIO& io, const std::string& header) {
+  MetaImage* meta = io.GetMetaImagePointer();
+  if (!meta || meta->CompressedData() || !meta->BinaryData()) return -1;
+  const std::string dataFile = meta->ElementDataFileName();
+  std::error_code ec;
+  if (dataFile == "LOCAL") {
+    // The data follow the line "ElementDataFile = LOCAL".
+    std::ifstream in(header, std::ios::binary);
+    std::string head(1 << 16, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    const std::size_t key = head.find("ElementDataFile");
+    const std::size_t eol = key == std::string::npos ? std::string::npos : head.find('\n', key);
+    if (eol == std::string::npos) return -1;
+    const auto size = fs::file_size(header, ec);
+    return ec ? -1 : static_cast<long long>(size) - static_cast<long long>(eol + 1);
+  }
+  if (dataFile.empty() || dataFile == "LIST" || dataFile.find('%') != std::string::npos ||
+      dataFile.find(' ') != std::string::npos || meta->HeaderSize() < 0) {
+    return -1;
+  }
+  fs::path data = dataFile;
+  if (data.is_relative()) data = fs::path(header).parent_path() / data;
+  const auto size = fs::file_size(data, ec);
+  if (ec) return -1;
+  return static_cast<long long>(size) - meta->HeaderSize();
+}
+
+// NIfTI readers take a short (or cut gzip) file without complaint: count the voxel bytes it really holds.
+// Returns {held, needed} from the header's dim/bitpix/vox_offset, or {-1, -1} when that cannot be told.
+std::pair<long long, long long> niftiDataBytes(const std::string& path) {
+  gzFile f = gzopen(path.c_str(), "rb");  // reads uncompressed files as they are
+  if (!f) return {-1, -1};
+  std::vector<unsigned char> buffer(1 << 20);
+  const int got = gzread(f, buffer.data(), 540);
+  const auto readInt = [&](std::size_t at, int bytes, bool swap) {
+    unsigned long long v = 0;
+    for (int b = 0; b < bytes; ++b) {
+      const int index = swap ? b : bytes - 1 - b;
+      v = (v << 8) | buffer[at + static_cast<std::size_t>(index)];
+    }
+    return v;
+  };
+  long long voxOffset = -1;
+  long long needed = -1;
+  if (got >= 348) {
+    for (bool swap : {false, true}) {
+      const auto sizeofHdr = readInt(0, 4, swap);
+      if (sizeofHdr == 348 && std::memcmp(buffer.data() + 344, "n+1", 3) == 0) {
+        long long n = 1;
+        const auto dims = static_cast<int>(static_cast<std::int16_t>(readInt(40, 2, swap)));
+        for (int d = 1; d <= std::clamp(dims, 1, 7); ++d) {
+          n *= std::max<long long>(1, static_cast<std::int16_t>(readInt(40 + 2 * d, 2, swap)));
+        }
+        const auto bitpix = static_cast<std::int16_t>(readInt(72, 2, swap));
+        const auto offsetBits = static_cast<std::uint32_t>(readInt(108, 4, swap));
+        float offset = 0;
+        std::memcpy(&offset, &offsetBits, sizeof offset);
+        voxOffset = static_cast<long long>(offset);
+        needed = n * bitpix / 8;
+      } else if (sizeofHdr == 540 && got >= 540 && std::memcmp(buffer.data() + 4, "n+2", 3) == 0) {
+        long long n = 1;
+        const auto dims = static_cast<long long>(readInt(16, 8, swap));
+        for (long long d = 1; d <= std::clamp(dims, 1LL, 7LL); ++d) {
+          n *= std::max<long long>(
+              1, static_cast<long long>(readInt(16 + 8 * static_cast<std::size_t>(d), 8, swap)));
+        }
+        const auto bitpix = static_cast<std::int16_t>(readInt(14, 2, swap));
+        voxOffset = static_cast<long long>(readInt(168, 8, swap));
+        needed = n * bitpix / 8;
+      }
+      if (needed >= 0) break;
+    }
+  }
+  if (needed < 0 || voxOffset < 0 || got < 0) {
+    gzclose(f);
+    return {-1, -1};
+  }
+  long long total = got;
+  for (;;) {
+    const int r = gzread(f, buffer.data(), static_cast<unsigned>(buffer.size()));
+    if (r <= 0) break;  // end, or a damaged stream: what was read so far is what it holds
+    total += r;
+  }
+  gzclose(f);
+  return {std::max(0LL, total - voxOffset), needed};
 }
 
 template <typename T>
@@ -156,9 +307,9 @@ Result<ImportResult> importWithItk(const std::string& path, Format format, const
     }
     for (unsigned int d = 3; d < nd; ++d) {
       if (io->GetDimensions(d) != 1) {
-        return engine::makeError("cannot import " + inQuotes(path) + ": it is a " + std::to_string(nd) + "-D image (" +
-                                 std::to_string(io->GetDimensions(d)) + " along axis " + std::to_string(d) +
-                                 "); only one 3-D volume can be imported");
+        return engine::makeError("cannot import " + inQuotes(path) + ": it is a " + std::to_string(nd) +
+                                 "-D image (" + std::to_string(io->GetDimensions(d)) + " along axis " +
+                                 std::to_string(d) + "); only one 3-D volume can be imported");
       }
     }
     if (io->GetNumberOfComponents() != 1) {
@@ -193,6 +344,7 @@ Result<ImportResult> importWithItk(const std::string& path, Format format, const
                                  std::to_string(volume.spacing[i]) + " mm");
       }
     }
+    for (double& d : volume.direction) d += 0.0;  // −0 → 0: nothing downstream should print "-0"
     const auto& D = volume.direction;
     const double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
                        D[2] * (D[3] * D[7] - D[4] * D[6]);
@@ -211,8 +363,8 @@ Result<ImportResult> importWithItk(const std::string& path, Format format, const
     const std::size_t bytes = static_cast<std::size_t>(io->GetImageSizeInBytes());
     const std::size_t componentSize = io->GetComponentSize();
     if (bytes != count * componentSize) {
-      return engine::makeError("cannot import " + inQuotes(path) + ": its header describes " + std::to_string(bytes) +
-                               " bytes for " + std::to_string(count) + " voxels");
+      return engine::makeError("cannot import " + inQuotes(path) + ": its header describes " +
+                               std::to_string(bytes) + " bytes for " + std::to_string(count) + " voxels");
     }
     using IOC = itk::IOComponentEnum;
     const IOC type = io->GetComponentType();
@@ -222,15 +374,45 @@ Result<ImportResult> importWithItk(const std::string& path, Format format, const
     try {
       volume.voxels.resize(count);
     } catch (const std::bad_alloc&) {
-      return engine::makeError("cannot import " + inQuotes(path) + ": not enough memory for " + std::to_string(count) +
-                               " voxels");
+      return engine::makeError("cannot import " + inQuotes(path) + ": not enough memory for " +
+                               std::to_string(count) + " voxels");
     }
     detail::ConversionStats stats;
-    if (type == IOC::SHORT) {
-      io->Read(volume.voxels.data());
-    } else {
-      std::unique_ptr<char[]> raw(new char[bytes]);
-      io->Read(raw.get());
+    if (format == Format::MetaImage) {
+      const long long available = metaImageDataBytes(static_cast<itk::MetaImageIO&>(*io), path);
+      if (available >= 0 && static_cast<std::size_t>(available) < bytes) {
+        return engine::makeError("cannot import " + inQuotes(path) +
+                                 ": it is truncated: its data file holds " + std::to_string(available) +
+                                 " bytes, the header announces " + std::to_string(bytes));
+      }
+    }
+    if (format == Format::Nifti) {
+      const auto [held, needed] = niftiDataBytes(path);
+      if (held >= 0 && held < needed) {
+        return engine::makeError("cannot import " + inQuotes(path) + ": it is truncated: it holds " +
+                                 std::to_string(held) + " bytes of voxel data, its header announces " +
+                                 std::to_string(needed));
+      }
+    }
+    std::unique_ptr<char[]> raw;
+    {
+      std::optional<CerrCapture> capture;
+      if (format == Format::MetaImage) capture.emplace();
+      if (type == IOC::SHORT) {
+        io->Read(volume.voxels.data());
+      } else {
+        raw.reset(new char[bytes]);
+        io->Read(raw.get());
+      }
+      if (capture) {
+        const std::string said = oneLine(capture->text());
+        if (!said.empty()) {
+          return engine::makeError("cannot import " + inQuotes(path) +
+                                   ": its data cannot be read (MetaIO: " + said + ")");
+        }
+      }
+    }
+    if (type != IOC::SHORT) {
       if (!progress.report(0.8)) return detail::cancelledError(path);
       Voxel* out = volume.voxels.data();
       switch (type) {
@@ -272,7 +454,9 @@ Result<ImportResult> importWithItk(const std::string& path, Format format, const
                                    itk::ImageIOBase::GetComponentTypeAsString(type) + ") is not supported");
       }
     }
-    detail::describeConversion(stats, count, report.warnings);
+    if (auto ok = detail::describeConversion(stats, count, path, report.warnings); !ok) {
+      return engine::makeError(ok.error());
+    }
   } catch (const itk::ExceptionObject& e) {
     return engine::makeError("cannot import " + inQuotes(path) + " as " + kind + ": " + itkMessage(e));
   } catch (const std::exception& e) {
@@ -295,13 +479,16 @@ Result<ImportResult> importImageWithReport(const std::string& path, const Import
     return engine::makeError("cannot import " + inQuotes(path) + ": no such file or folder");
   }
   if (fs::is_directory(status)) return detail::importDicomFolder(path, options);
-  if (!fs::is_regular_file(status)) return engine::makeError("cannot import " + inQuotes(path) + ": not a regular file");
+  if (!fs::is_regular_file(status))
+    return engine::makeError("cannot import " + inQuotes(path) + ": not a regular file");
   const auto size = fs::file_size(path, ec);
   if (ec) return engine::makeError("cannot import " + inQuotes(path) + ": " + ec.message());
-  if (size == 0) return engine::makeError("cannot import " + inQuotes(path) + ": the file is empty (0 bytes)");
+  if (size == 0)
+    return engine::makeError("cannot import " + inQuotes(path) + ": the file is empty (0 bytes)");
   {
     std::ifstream probe(path, std::ios::binary);
-    if (!probe) return engine::makeError("cannot import " + inQuotes(path) + ": it cannot be opened for reading");
+    if (!probe)
+      return engine::makeError("cannot import " + inQuotes(path) + ": it cannot be opened for reading");
   }
   std::string extension;
   const Format format = formatOf(path, extension);
@@ -309,10 +496,10 @@ Result<ImportResult> importImageWithReport(const std::string& path, const Import
     return detail::importDicomFile(path, options);
   }
   if (format == Format::Unknown) {
-    return engine::makeError("cannot import " + inQuotes(path) + ": unsupported file type" +
-                             (extension.empty() ? std::string(" (no extension, and not DICOM)")
-                                                : " '" + extension + "'") +
-                             "; NeedleSteer reads DICOM files and folders, .nrrd, .nhdr, .mha, .mhd, .nii and .nii.gz");
+    return engine::makeError(
+        "cannot import " + inQuotes(path) + ": unsupported file type" +
+        (extension.empty() ? std::string(" (no extension, and not DICOM)") : " '" + extension + "'") +
+        "; NeedleSteer reads DICOM files and folders, .nrrd, .nhdr, .mha, .mhd, .nii and .nii.gz");
   }
   return importWithItk(path, format, options);
 }

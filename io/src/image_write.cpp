@@ -39,12 +39,14 @@ Status checkVolume(const Volume& v, const std::string& path) {
                                static_cast<std::size_t>(std::max(v.size[1], 0)) *
                                static_cast<std::size_t>(std::max(v.size[2], 0));
   if (v.size[0] <= 0 || v.size[1] <= 0 || v.size[2] <= 0 || v.voxels.size() != expected) {
-    return engine::makeError("cannot write " + inQuotes(path) + ": the volume is " + std::to_string(v.size[0]) + "×" +
-                             std::to_string(v.size[1]) + "×" + std::to_string(v.size[2]) + " with " +
-                             std::to_string(v.voxels.size()) + " voxels");
+    return engine::makeError("cannot write " + inQuotes(path) + ": the volume is " +
+                             std::to_string(v.size[0]) + "×" + std::to_string(v.size[1]) + "×" +
+                             std::to_string(v.size[2]) + " with " + std::to_string(v.voxels.size()) +
+                             " voxels");
   }
   for (double s : v.spacing) {
-    if (!(s > 0)) return engine::makeError("cannot write " + inQuotes(path) + ": the spacing must be positive");
+    if (!(s > 0))
+      return engine::makeError("cannot write " + inQuotes(path) + ": the spacing must be positive");
   }
   return Status::success();
 }
@@ -75,7 +77,8 @@ ItkImage::Pointer wrap(const Voxel* data, const std::array<int, 3>& size, const 
 }
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
 }
 
@@ -135,7 +138,8 @@ Status writeDicomSeries(const Volume& volume, const std::string& folder, const D
   fs::create_directories(folder, ec);
   if (ec) return engine::makeError("cannot create folder " + inQuotes(folder) + ": " + ec.message());
   const std::string studyUid = options.studyUid.empty() ? derivedUid(options.uidSeed, 1) : options.studyUid;
-  const std::string seriesUid = options.seriesUid.empty() ? derivedUid(options.uidSeed, 2) : options.seriesUid;
+  const std::string seriesUid =
+      options.seriesUid.empty() ? derivedUid(options.uidSeed, 2) : options.seriesUid;
   const std::string frameUid =
       options.frameOfReferenceUid.empty() ? derivedUid(options.uidSeed, 3) : options.frameOfReferenceUid;
   const std::string sopClass = options.modality == "CT"   ? "1.2.840.10008.5.1.4.1.1.2"

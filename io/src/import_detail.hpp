@@ -58,9 +58,9 @@ inline engine::Error cancelledError(const std::string& path) {
 
 // What converting stored values to int16 HU changed.
 struct ConversionStats {
-  std::int64_t rounded = 0;   // values that were not integers
+  std::int64_t rounded = 0;  // values that were not integers
   double largestRounding = 0.0;
-  std::int64_t clamped = 0;   // values outside −32768..32767 (or not finite)
+  std::int64_t clamped = 0;  // values outside −32768..32767 (or not finite)
   void add(const ConversionStats& o) {
     rounded += o.rounded;
     largestRounding = std::max(largestRounding, o.largestRounding);
@@ -113,8 +113,11 @@ void convertToHu(const char* in, std::size_t count, double slope, double interce
   }
 }
 
-// The warnings a person must see about a conversion, appended to `warnings`.
-void describeConversion(const ConversionStats& stats, std::size_t voxelCount, std::vector<std::string>& warnings);
+// The warnings a person must see about a conversion, appended to `warnings`; an error when more than 1%
+// of the values had to be clamped (not a CT in HU: an RT dose grid, a float map...): that volume would be
+// wrong, not approximate.
+Status describeConversion(const ConversionStats& stats, std::size_t voxelCount, const std::string& path,
+                          std::vector<std::string>& warnings);
 
 // An error unless `voxelCount` int16 voxels fit in the memory available now (MemAvailable): better a
 // message than the kernel's out-of-memory killer.

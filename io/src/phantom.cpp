@@ -43,7 +43,8 @@ P3 bezier(double t) {
 }
 
 double distance(const P3& a, const P3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
 }
 
 // Points every kThreadStep mm of arc length over the first kThreadLength mm of the curve.
@@ -207,7 +208,8 @@ Phantom makePhantom(const PhantomOptions& options) {
     for (int i = 0; i < kMarkersPerSide; ++i) {
       // Evenly over the top face, 10 mm (x) and 6 mm (y) from its edges; each bead rests on the face.
       truth.markerCentres.push_back({10.0 + i * (kFoamLength - 20.0) / (kMarkersPerSide - 1),
-                                     6.0 + j * (kFoamWidth - 12.0) / (kMarkersPerSide - 1), kFoamThickness + mr});
+                                     6.0 + j * (kFoamWidth - 12.0) / (kMarkersPerSide - 1),
+                                     kFoamThickness + mr});
     }
   }
   if (options.obstacle) {
@@ -238,6 +240,8 @@ Phantom makePhantom(const PhantomOptions& options) {
   truth.threadHu = options.threadHu;
   truth.markerHu = options.markerHu;
   truth.noiseSigma = options.noiseSigma;
+  truth.minHu = options.minHu;
+  truth.maxHu = options.maxHu;
   truth.seed = options.seed;
 
   // The grid: voxel faces on the foam's faces, `margin` of air around it.
@@ -254,7 +258,8 @@ Phantom makePhantom(const PhantomOptions& options) {
   v.metadata.patientName = "NeedleSteer^Phantom";
   v.metadata.patientId = "NS-PHANTOM-" + std::to_string(options.seed);
   v.metadata.studyDescription = "NeedleSteer demo phantom";
-  v.metadata.seriesDescription = "Synthetic CT: foam, thread, markers (seed " + std::to_string(options.seed) + ")";
+  v.metadata.seriesDescription =
+      "Synthetic CT: foam, thread, markers (seed " + std::to_string(options.seed) + ")";
   v.metadata.manufacturer = "NeedleSteer";
   v.metadata.sourceFormat = "synthetic";
   v.voxels.assign(static_cast<std::size_t>(v.size[0]) * v.size[1] * v.size[2], 0);
@@ -273,7 +278,8 @@ Phantom makePhantom(const PhantomOptions& options) {
   }
   scene.markers = truth.markerCentres;
   scene.markerRadius = mr;
-  scene.markerPitch = {(kFoamLength - 20.0) / (kMarkersPerSide - 1), (kFoamWidth - 12.0) / (kMarkersPerSide - 1)};
+  scene.markerPitch = {(kFoamLength - 20.0) / (kMarkersPerSide - 1),
+                       (kFoamWidth - 12.0) / (kMarkersPerSide - 1)};
   scene.markerBox = {{1e9, 1e9, 1e9}, {-1e9, -1e9, -1e9}};
   for (const P3& p : scene.markers) {
     for (int c = 0; c < 3; ++c) {
@@ -297,7 +303,8 @@ Phantom makePhantom(const PhantomOptions& options) {
     for (int j = 0; j < v.size[1]; ++j) {
       for (int i = 0; i < v.size[0]; ++i, ++index) {
         const P3 c{v.origin[0] + i * h, v.origin[1] + j * h, v.origin[2] + k * h};
-        const Box cell{{c[0] - h / 2, c[1] - h / 2, c[2] - h / 2}, {c[0] + h / 2, c[1] + h / 2, c[2] + h / 2}};
+        const Box cell{{c[0] - h / 2, c[1] - h / 2, c[2] - h / 2},
+                       {c[0] + h / 2, c[1] + h / 2, c[2] + h / 2}};
         const bool mixed = overlaps(cell, scene.threadBox) || overlaps(cell, scene.markerBox) ||
                            (scene.obstacle && overlaps(cell, scene.obstacleBox)) ||
                            (overlaps(cell, scene.foam) && !within(cell, scene.foam));
@@ -315,7 +322,9 @@ Phantom makePhantom(const PhantomOptions& options) {
           hu = sum / (ss * ss * ss);
         }
         if (options.noiseSigma > 0) hu += options.noiseSigma * noise.next();
-        v.voxels[index] = static_cast<Voxel>(std::clamp(std::nearbyint(hu), -32768.0, 32767.0));
+        const double lo = std::max(options.minHu, -32768.0);
+        const double hi = std::min(options.maxHu, 32767.0);
+        v.voxels[index] = static_cast<Voxel>(std::clamp(std::nearbyint(hu), lo, std::max(lo, hi)));
       }
     }
   }
@@ -355,6 +364,7 @@ std::string phantomTruthJson(const Phantom& phantom) {
   }
   j["air_hu"] = t.airHu;
   j["noise_sigma_hu"] = t.noiseSigma;
+  j["scanner_range_hu"] = {t.minHu, t.maxHu};
   j["volume"] = {{"size", {v.size[0], v.size[1], v.size[2]}},
                  {"spacing", toJson(v.spacing)},
                  {"origin", toJson(v.origin)},
@@ -411,6 +421,8 @@ engine::Result<PhantomTruth> readPhantomTruth(const std::string& path) {
     }
     t.airHu = j.at("air_hu").get<double>();
     t.noiseSigma = j.at("noise_sigma_hu").get<double>();
+    t.minHu = j.at("scanner_range_hu").at(0).get<double>();
+    t.maxHu = j.at("scanner_range_hu").at(1).get<double>();
     t.seed = j.at("seed").get<std::uint64_t>();
   } catch (const nlohmann::json::exception& e) {
     return engine::makeError("cannot read '" + path + "': " + e.what());
@@ -419,7 +431,8 @@ engine::Result<PhantomTruth> readPhantomTruth(const std::string& path) {
   return t;
 }
 
-engine::Result<PhantomFiles> writePhantom(const Phantom& phantom, const std::string& dir, PhantomFormat format) {
+engine::Result<PhantomFiles> writePhantom(const Phantom& phantom, const std::string& dir,
+                                          PhantomFormat format) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return engine::makeError("cannot create folder '" + dir + "': " + ec.message());
@@ -448,7 +461,8 @@ engine::Result<PhantomFiles> writePhantom(const Phantom& phantom, const std::str
     d.studyDate = "20000101";  // fixed: the same seed gives the same files
     d.studyTime = "000000";
     d.filePrefix = "slice";
-    if (auto ok = writeDicomSeries(phantom.volume, files.dicomFolder, d); !ok) return engine::makeError(ok.error());
+    if (auto ok = writeDicomSeries(phantom.volume, files.dicomFolder, d); !ok)
+      return engine::makeError(ok.error());
     files.dicomFiles = phantom.volume.size[2];
   }
   files.groundTruth = (fs::path(dir) / "ground_truth.json").string();

@@ -39,3 +39,60 @@ foreach(_case "bad-option:solve;${_scenes}/cantilever_needle.json;--frobnicate"
     COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   set_tests_properties(cli.solve.exit2.${_name} PROPERTIES LABELS unit)
 endforeach()
+# phantom and import (issue 5): the demo phantom read back in both formats, real DICOM files from
+# python3-pydicom, and failures that exit 1 with the file's message or 2 for a wrong command line.
+set(_phantom_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom)
+add_test(NAME cli.phantom.both COMMAND ${_cli} phantom --out ${_phantom_dir} --seed 3 --json)
+set_tests_properties(cli.phantom.both PROPERTIES LABELS unit FIXTURES_SETUP cli_phantom PASS_REGULAR_EXPRESSION
+  "\"dicom_files\": 40.*\"ground_truth\": \"[^\"]*ground_truth.json\".*\"markers\": 25.*\"obstacle\": true.*\"seed\": 3.*\"size\": \\[[ \n]*260,[ \n]*140,[ \n]*40")
+add_test(NAME cli.phantom.nrrd_only
+  COMMAND ${_cli} phantom --out ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_nrrd --format nrrd --no-obstacle --json)
+set_tests_properties(cli.phantom.nrrd_only PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"dicom\": \"\".*\"nrrd\": \"[^\"]*phantom.nrrd\".*\"obstacle\": false")
+add_test(NAME cli.import.phantom_nrrd COMMAND ${_cli} import ${_phantom_dir}/phantom.nrrd --json)
+set_tests_properties(cli.import.phantom_nrrd PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
+  PASS_REGULAR_EXPRESSION "\"format\": \"NRRD\".*\"origin_mm\": \\[[ \n]*-4.75,.*\"size\": \\[[ \n]*260,[ \n]*140,[ \n]*40.*\"warnings\": \\[\\]")
+add_test(NAME cli.import.phantom_dicom COMMAND ${_cli} import ${_phantom_dir}/dicom --json)
+set_tests_properties(cli.import.phantom_dicom PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
+  PASS_REGULAR_EXPRESSION "\"format\": \"DICOM series\".*\"modality\": \"CT\".*\"series\": \\[.*\"slices\": 40.*\"size\": \\[[ \n]*260,[ \n]*140,[ \n]*40")
+add_test(NAME cli.import.phantom_human COMMAND ${_cli} import ${_phantom_dir}/phantom.nrrd)
+set_tests_properties(cli.import.phantom_human PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
+  PASS_REGULAR_EXPRESSION "size +260 × 140 × 40 voxels.*spacing +0.5, 0.5, 0.5 mm")
+set(_pydicom /usr/lib/python3/dist-packages/pydicom/data/test_files)
+if(EXISTS ${_pydicom}/CT_small.dcm)
+  add_test(NAME cli.import.ct_small COMMAND ${_cli} import ${_pydicom}/CT_small.dcm --json)
+  set_tests_properties(cli.import.ct_small PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
+    "\"format\": \"DICOM\".*\"modality\": \"CT\".*\"origin_mm\": \\[[ \n]*-158.135803,.*\"size\": \\[[ \n]*128,[ \n]*128,[ \n]*1.*\"value_range\": \\[[ \n]*-896,[ \n]*1167")
+  add_test(NAME cli.import.gap COMMAND ${_cli} import ${_pydicom}/dicomdirtests/77654033/CT2 --json)
+  set_tests_properties(cli.import.gap PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "\"missing_slices\": 161.*\"warnings\": \\[[ \n]*\"missing slices: a gap of 202.5 mm")
+  # NAME|ARGS|EXPECTED (a regular expression on the command's messages)
+  foreach(_case "several_series|import;${_pydicom}/dicomdirtests/98892001;--recursive;--json|holds 2 DICOM series.*16302.0.2.*16302.0.6"
+                "truncated|import;${_pydicom}/MR_truncated.dcm|MR_truncated.dcm': it is truncated"
+                "gdcm_abort|import;${_pydicom}/rtdose_1frame.dcm|rtdose_1frame.dcm': GDCM aborted")
+    string(REPLACE "|" ";" _parts "${_case}")
+    list(GET _parts 0 _name)
+    list(GET _parts -1 _expect)
+    list(SUBLIST _parts 1 -1 _args)
+    list(POP_BACK _args)
+    add_test(NAME cli.import.exit1.${_name}
+      COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+    set_tests_properties(cli.import.exit1.${_name} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${_expect}")
+  endforeach()
+endif()
+add_test(NAME cli.import.exit1.missing
+  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=import;${CMAKE_CURRENT_BINARY_DIR}/no_such.nrrd" -DEXPECT=1
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(cli.import.exit1.missing PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "exit 1: needlesteer-cli: import: cannot import '[^']*no_such.nrrd': no such file or folder")
+foreach(_case "import.exit2.no_path|import" "import.exit2.bad_option|import;x.nrrd;--frobnicate"
+              "phantom.exit2.no_out|phantom"
+              "phantom.exit2.bad_format|phantom;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_bad;--format;jpeg"
+              "phantom.exit2.bad_seed|phantom;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_bad;--seed;-3")
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _name)
+  list(SUBLIST _parts 1 -1 _args)
+  add_test(NAME cli.${_name}
+    COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(cli.${_name} PROPERTIES LABELS unit)
+endforeach()

@@ -64,25 +64,25 @@ struct SliceGap {
   int sliceBefore = 0;          // index (in slice order) of the slice before the gap
   double positionBefore = 0.0;  // mm along the slice normal (ImagePositionPatient · normal)
   double positionAfter = 0.0;
-  double distance = 0.0;        // mm
-  double nominal = 0.0;         // mm: the spacing the Volume uses (the median distance)
-  int missingSlices = 0;        // round(distance / nominal) − 1; 0 for a merely uneven step
+  double distance = 0.0;  // mm
+  double nominal = 0.0;   // mm: the spacing the Volume uses (the median distance)
+  int missingSlices = 0;  // round(distance / nominal) − 1; 0 for a merely uneven step
 };
 
 struct ImportOptions {
-  std::string seriesUid;            // which series of a folder; required when it holds several
-  bool recursive = false;           // look for DICOM files in subfolders too
-  bool rejectUnevenSpacing = false; // an error instead of warnings when slices are missing or uneven
+  std::string seriesUid;             // which series of a folder; required when it holds several
+  bool recursive = false;            // look for DICOM files in subfolders too
+  bool rejectUnevenSpacing = false;  // an error instead of warnings when slices are missing or uneven
   ProgressCallback progress;
   const std::atomic<bool>* cancel = nullptr;
 };
 
 struct ImportReport {
-  std::string format;                      // as VolumeMetadata::sourceFormat
-  std::vector<std::string> files;          // the files read, in slice order
-  std::vector<double> slicePositions;      // DICOM series: mm along the normal, in slice order
-  std::vector<SliceGap> gaps;              // DICOM series: missing or unevenly spaced slices
-  std::vector<std::string> warnings;       // also copied into Volume::metadata.warnings
+  std::string format;                        // as VolumeMetadata::sourceFormat
+  std::vector<std::string> files;            // the files read, in slice order
+  std::vector<double> slicePositions;        // DICOM series: mm along the normal, in slice order
+  std::vector<SliceGap> gaps;                // DICOM series: missing or unevenly spaced slices
+  std::vector<std::string> warnings;         // also copied into Volume::metadata.warnings
   std::vector<DicomSeriesInfo> seriesFound;  // DICOM folder: every series in it
 };
 
@@ -126,6 +126,7 @@ struct DicomWriteOptions {
 
 // One file per k-slice (CT Image Storage, ImagePositionPatient of each slice, one Study/Series/Frame of
 // Reference UID for all). Creates `folder` if needed.
-Status writeDicomSeries(const Volume& volume, const std::string& folder, const DicomWriteOptions& options = {});
+Status writeDicomSeries(const Volume& volume, const std::string& folder,
+                        const DicomWriteOptions& options = {});
 
 }  // namespace needlesteer::io

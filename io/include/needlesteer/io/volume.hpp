@@ -33,14 +33,14 @@ struct VolumeMetadata {
 };
 
 struct Volume {
-  std::array<int, 3> size{0, 0, 0};           // voxels along i, j, k
-  std::array<double, 3> spacing{1, 1, 1};     // mm between voxel centres along i, j, k
-  std::array<double, 3> origin{0, 0, 0};      // mm, LPS: the centre of voxel (0, 0, 0)
-  std::array<double, 9> direction{1, 0, 0,    // row-major 3×3; column c is the LPS unit vector of
-                                  0, 1, 0,    // index axis c (ITK's direction matrix)
+  std::array<int, 3> size{0, 0, 0};         // voxels along i, j, k
+  std::array<double, 3> spacing{1, 1, 1};   // mm between voxel centres along i, j, k
+  std::array<double, 3> origin{0, 0, 0};    // mm, LPS: the centre of voxel (0, 0, 0)
+  std::array<double, 9> direction{1, 0, 0,  // row-major 3×3; column c is the LPS unit vector of
+                                  0, 1, 0,  // index axis c (ITK's direction matrix)
                                   0, 0, 1};
-  std::vector<Voxel> voxels;                  // i fastest, then j, then k
-  std::string modality;                       // DICOM modality ("CT", "MR"...); empty when unknown
+  std::vector<Voxel> voxels;  // i fastest, then j, then k
+  std::string modality;       // DICOM modality ("CT", "MR"...); empty when unknown
   VolumeMetadata metadata;
 
   std::size_t voxelCount() const { return voxels.size(); }
@@ -51,7 +51,8 @@ struct Volume {
   std::size_t linearIndex(int i, int j, int k) const {
     return static_cast<std::size_t>(i) +
            static_cast<std::size_t>(size[0]) *
-               (static_cast<std::size_t>(j) + static_cast<std::size_t>(size[1]) * static_cast<std::size_t>(k));
+               (static_cast<std::size_t>(j) +
+                static_cast<std::size_t>(size[1]) * static_cast<std::size_t>(k));
   }
   Voxel at(int i, int j, int k) const { return voxels[linearIndex(i, j, k)]; }
   Voxel& at(int i, int j, int k) { return voxels[linearIndex(i, j, k)]; }

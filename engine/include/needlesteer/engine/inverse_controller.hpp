@@ -1,0 +1,156 @@
+#pragma once
+// The inverse controller of paper §IV: robot commands from an inverse FE simulation.
+//
+// Objective (eq. 21): E = (n − t ; η ℓ θ), n the needle tip, t the trajectory point at c, θ the angle
+// between the tip direction and the trajectory tangent. η ∈ [0, 1] as in the paper; ℓ = 1 mm/rad
+// (`angleLength`) turns the angle into the paper's length unit (its scenes are in mm), so that the
+// 4 rows are commensurable in SI.
+//
+// Jacobian (eq. 24): J[:, i] = (E(X) − E(X + δX_i)) / ‖δX_i‖ = −∂E/∂X, 4 × 6, for 3 translations and
+// 3 rotations about the world axes (the end effector's point fixed). dX = J⁺ e (eq. 23).
+//
+// Loop organisation. Algorithm 1 per command does [fm, cd, cc] → 6 re-solves → dX → one more solve
+// with X + dX on the same W. Scene's public API can only finish a step (insertion update: puncture,
+// new coupling points, roll-back on divergence) through Scene::step(), so the loop is rotated by
+// half a command, at the same cost: each command
+//   1. takes the linearisation (A, H, W, x_free) that the last Scene::step() left in the scene, made
+//      from the state p̄ before that step, and its result p = p̄ + Δp(X) as the reference E⁰ = E(X, p);
+//   2. constraint space (Algorithm 1, lines 8–13): for each δX_i, new base-row violations
+//      RobotBaseConstraint::violation(p̄, X + δX_i), solve with the same W, corrective increments
+//      (not applied), E(X + δX_i, p̄ + Δp_i) → J[:, i]; no factorisation;
+//      motion space (the reference, "every step repeated"): restore p̄, set X + δX_i, Scene::step(),
+//      E → J[:, i]; then restore p̄ and step with X again (7 factorisations);
+//   3. dX = J⁺ E⁰, limited; X ← X + dX; Scene::step() — lines 15–18 merged with lines 1–4 of the next
+//      command: the new pose is solved with a fresh W (one factorisation per command in all).
+// Because both Jacobians are taken about the same p̄ and the same linearisation, they agree to the
+// constraint solver's precision (machine precision on the direct path of the inserted needle).
+//
+// The reference E⁰ replaces the paper's E(X̄, p̄) of line 12: the difference E(X̄, p̄) − E(X̄ + δX_i, p_i)
+// also holds the motion of the unperturbed step itself, which divided by ‖δX_i‖ swamps the derivative
+// whenever the model is not exactly at rest.
+//
+// Pseudo-inverse: SVD of the 4 × 6 J, singular values below `singularCutoff` σ_max dropped, the others
+// damped, σ / (σ² + μ²) with μ = `damping` σ_max (damped least squares: bounded steps near singular
+// configurations, e.g. the needle that cannot advance).
+#include <algorithm>
+#include <optional>
+#include <string>
+
+#include "needlesteer/engine/scene.hpp"
+#include "needlesteer/engine/trajectory.hpp"
+
+namespace needlesteer::engine {
+
+enum class ControllerStatus { progressing, reached, stuck };
+enum class JacobianSpace { constraint, motion };
+
+const char* toString(ControllerStatus status);
+const char* toString(JacobianSpace space);
+
+using Vec4 = Eigen::Matrix<double, 4, 1>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Jacobian4x6 = Eigen::Matrix<double, 4, 6>;
+
+struct InverseControllerSettings {
+  double eta = 0.2;              // η ∈ [0, 1]
+  double angleLength = 1e-3;     // ℓ [m/rad]
+  double translationStep = 1e-5;  // ‖δX_i‖ of the translations [m]
+  double rotationStep = 1e-4;    // ‖δX_i‖ of the rotations [rad]
+  double maxSpeed = 0.025;       // robot velocity limit [m/s]
+  double period = 1.0 / 94.0;    // command period [s]: at most maxSpeed × period per command
+  double maxRotation = 2e-3;     // largest rotation per command [rad]
+  double targetStep = 0.2e-3;    // arc length by which t advances (δc = targetStep / length) [m]
+  double advanceTolerance = 0.3e-3;  // t advances when eᵀe < advanceTolerance² (ε of Algorithm 1)
+  double reachTolerance = 0.5e-3;    // reached: c = 1 and |n − t| below this [m]
+  double singularCutoff = 1e-6;  // relative to σ_max
+  double damping = 1e-3;         // relative to σ_max
+  int stallCommands = 60;        // stuck: c has not advanced for this many commands and ...
+  double minProgress = 0.2e-3;   // ... the tip's depth along the trajectory grew by less than this [m]
+  int maxStalledCommands = 600;  // stuck in any case when c has not advanced for this many commands
+  JacobianSpace space = JacobianSpace::constraint;
+  // Keep the whole scene state before each step, so that motionSpaceJacobian() can be called in
+  // constraint-space mode too (comparisons). Always on in motion-space mode.
+  bool keepMotionReference = false;
+  Status validate() const;
+};
+
+struct CommandTimes {
+  double fm = 0, cd = 0, cc = 0;  // of the command's forward step [ms]
+  double sc = 0;                  // all constraint solves of the command [ms]
+  int solves = 0;                 // how many (7 in constraint space)
+  double jacobian = 0;            // building J, all included [ms]
+  double total = 0;               // the whole command [ms]
+};
+
+struct CommandReport {
+  ControllerStatus status = ControllerStatus::progressing;
+  Vec4 error = Vec4::Zero();          // E⁰ used for the command
+  Jacobian4x6 jacobian = Jacobian4x6::Zero();
+  Vec6 command = Vec6::Zero();        // dX: translation [m], rotation vector [rad]
+  double c = 0;                       // target parameter after the command
+  double tipDistance = 0;             // |n − t| after the command [m]
+  double trajectoryDistance = 0;      // distance from n to the deformed trajectory after it [m]
+  double depth = 0;                   // arc length of n's projection on the trajectory [m]
+  CommandTimes times;
+  std::string message;                // why it is stuck
+};
+
+class InverseController {
+ public:
+  // The scene must outlive the controller; the controller drives its robot pose.
+  static Result<InverseController> create(Scene& scene, Trajectory trajectory, InverseControllerSettings settings = {});
+
+  // One command (see the header comment). Once reached or stuck, returns that status and moves nothing.
+  Result<CommandReport> command();
+
+  // The first Scene::step() with the current pose that gives the linearisation; command() calls it
+  // when needed.
+  Status prime();
+
+  // J about the current pose and the linearisation left by the last step (call after prime()).
+  Result<Jacobian4x6> constraintSpaceJacobian();
+  Result<Jacobian4x6> motionSpaceJacobian();
+
+  // E of the scene's current state for the current c.
+  Vec4 objective() const;
+  // E for a tip (position, direction) and a tissue configuration x (+ dx).
+  Vec4 objective(const Vec3& tip, const Vec3& direction, const Eigen::Matrix3Xd& x) const;
+  Vec4 objective(const Vec3& tip, const Vec3& direction, const Eigen::Matrix3Xd& x, const Eigen::VectorXd& dx) const;
+
+  const Trajectory& trajectory() const { return trajectory_; }
+  const InverseControllerSettings& settings() const { return settings_; }
+  double c() const { return c_; }
+  void setC(double c) { c_ = std::clamp(c, 0.0, 1.0); }
+  ControllerStatus status() const { return status_; }
+  Pose perturbed(const Pose& x, int i) const;  // X + δX_i
+  double perturbationSize(int i) const { return i < 3 ? settings_.translationStep : settings_.rotationStep; }
+
+ private:
+  InverseController(Scene& scene, Trajectory trajectory, InverseControllerSettings settings,
+                    CorotationalBeamModel needle);
+  Status forwardStep(const Pose& pose, CommandTimes& times);
+  Vec6 solveCommand(const Jacobian4x6& j, const Vec4& e) const;
+  void updateStatus(CommandReport& report);
+
+  Scene* scene_;
+  Trajectory trajectory_;
+  InverseControllerSettings settings_;
+  double c_ = 0.0;
+  ControllerStatus status_ = ControllerStatus::progressing;
+  std::string message_;
+  bool primed_ = false;
+  // p̄: the state before the last step (what its linearisation was built from).
+  CorotationalBeamModel prevNeedle_;
+  Eigen::Matrix3Xd prevTissue_;
+  std::optional<SceneState> prevFull_;
+  // Work buffers of the constraint-space Jacobian.
+  Eigen::VectorXd deltaFree_, lambda_, needleDx_, tissueDx_;
+  double lastSolveMs_ = 0;
+  int lastSolves_ = 0;
+  // Stall detection.
+  int sinceAdvance_ = 0;
+  double windowDepth_ = 0;
+  int windowStart_ = 0;
+};
+
+}  // namespace needlesteer::engine
