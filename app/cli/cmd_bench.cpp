@@ -9,6 +9,15 @@ namespace needlesteer::cli {
 
 namespace {
 
+const char* modeName(engine::TissueSolverMode m) {
+  switch (m) {
+    case engine::TissueSolverMode::exact: return "exact";
+    case engine::TissueSolverMode::warped: return "warped";
+    case engine::TissueSolverMode::pcg: return "pcg";
+  }
+  return "?";
+}
+
 nlohmann::json toJson(const engine::PhaseStatistics& s) {
   return {{"median", s.median}, {"min", s.min}, {"max", s.max}};
 }
@@ -17,7 +26,7 @@ void printTable(const engine::ForwardBenchmarkResult& r) {
   const double total = r.total.median;
   std::printf("\nforward step, tissue solver '%s': %d tetrahedra, %d beams, needle in %.1f mm, %d coupling points, "
               "%d markers, %d constraint rows, %d steps\n",
-              r.mode == engine::TissueSolverMode::exact ? "exact" : "warped", r.tetrahedra, r.beams,
+              modeName(r.mode), r.tetrahedra, r.beams,
               r.insertionDepth * 1e3, r.couplingPoints, r.markers, r.constraintRows, r.steps);
   std::printf("  %-8s %9s %9s %9s %7s\n", "phase", "min(ms)", "med(ms)", "max(ms)", "time%");
   auto row = [total](const char* name, const engine::PhaseStatistics& s) {
@@ -38,13 +47,13 @@ Command benchCommand() {
   Command c;
   c.name = "bench";
   c.summary = "time the forward step on the paper's scene, per phase (FM, CD, CC, SC as the paper's Fig. 14)";
-  c.options = {{"mode", true, false, "tissue solver: exact, warped or both (default both)", "MODE"},
+  c.options = {{"mode", true, false, "tissue solver: exact, warped, pcg or both (exact and warped; default)", "MODE"},
                {"steps", true, false, "timed steps after the 80 mm insertion (default 200)", "N"},
                {"json", false, false, "print one JSON object"}};
   c.run = [](const ParsedArgs& args) {
     const std::string mode = args.value("mode").value_or("both");
-    if (mode != "exact" && mode != "warped" && mode != "both") {
-      std::cerr << "needlesteer-cli bench: --mode must be exact, warped or both, not '" << mode << "'\n";
+    if (mode != "exact" && mode != "warped" && mode != "pcg" && mode != "both") {
+      std::cerr << "needlesteer-cli bench: --mode must be exact, warped, pcg or both, not '" << mode << "'\n";
       return kExitUsage;
     }
     int steps = 200;
@@ -58,11 +67,12 @@ Command benchCommand() {
       return kExitUsage;
     }
     std::vector<engine::TissueSolverMode> modes;
-    if (mode != "warped") modes.push_back(engine::TissueSolverMode::exact);
-    if (mode != "exact") modes.push_back(engine::TissueSolverMode::warped);
+    if (mode == "exact" || mode == "both") modes.push_back(engine::TissueSolverMode::exact);
+    if (mode == "warped" || mode == "both") modes.push_back(engine::TissueSolverMode::warped);
+    if (mode == "pcg") modes.push_back(engine::TissueSolverMode::pcg);
     nlohmann::json out;
     for (auto m : modes) {
-      const char* name = m == engine::TissueSolverMode::exact ? "exact" : "warped";
+      const char* name = modeName(m);
       int shown = -1;
       auto progress = [&](double f) {
         const int pct = int(f * 100);

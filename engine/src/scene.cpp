@@ -63,7 +63,7 @@ Status Scene::computeCompliance() {
   const Eigen::MatrixXd hnT = Eigen::MatrixXd(hn.transpose());
   needle_->solve(hnT, needleResponse_);
   Eigen::MatrixXd w = hn * needleResponse_, wv;
-  tissue_->compliance(hv, wv);
+  if (Status st = tissue_->compliance(hv, wv); !st) return st;
   w += wv;
   return solver_.prepare(w, rows_.blocks());
 }

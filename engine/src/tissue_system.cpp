@@ -84,17 +84,8 @@ void TissueSystem::updateNodalRotations() {
 }
 
 Status TissueSystem::freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree) {
-  if (mode_ == TissueSolverMode::warped && !restFactorised_) {
-    // A₀ at rest: the stored rotations are replaced by the identity for the assembly only.
-    const std::vector<Mat3> current = field_.rotations();
-    if (Status st = field_.setRotations(std::vector<Mat3>(current.size(), Mat3::Identity())); !st) return st;
-    Status st = assembleAndFactorise();
-    (void)field_.setRotations(current);
-    if (!st) return st;
-    restSlot_.clear();
-    slots_ = 0;
-    restFactorised_ = true;
-  }
+  if (mode_ != TissueSolverMode::exact && !restFactorised_)
+    if (Status st = factoriseRest(); !st) return st;
   field_.updateRotations(x_);
   if (mode_ == TissueSolverMode::exact) {
     if (Status st = assembleAndFactorise(); !st) return st;
@@ -108,6 +99,10 @@ Status TissueSystem::freeMotion(const Eigen::VectorXd& externalForce, Eigen::Vec
   Eigen::MatrixXd x;
   if (mode_ == TissueSolverMode::exact) {
     chol_.solve(b, x);
+    xFree = x.col(0);
+  } else if (mode_ == TissueSolverMode::pcg) {
+    if (Status st = assembleCurrent(); !st) return st;
+    if (Status st = solvePcg(b, x); !st) return st;
     xFree = x.col(0);
   } else {
     chol_.solve(rotateToRest(b), x);
@@ -148,17 +143,23 @@ void TissueSystem::ensureRestColumns(const std::vector<int>& nodes) {
   }
 }
 
-void TissueSystem::compliance(const RowMatrix& hv, Eigen::MatrixXd& wv) {
-  if (mode_ == TissueSolverMode::exact) {
+Status TissueSystem::compliance(const RowMatrix& hv, Eigen::MatrixXd& wv) {
+  if (mode_ != TissueSolverMode::warped) {
     // A fixed node has no compliance: a constraint touching it must not see the identity on its rows.
     Eigen::MatrixXd h = Eigen::MatrixXd(hv.transpose());
     for (int node = 0; node < nodeCount(); ++node)
       if (fixed_[static_cast<size_t>(node)]) h.middleRows<3>(3 * node).setZero();
+    if (mode_ == TissueSolverMode::pcg) {
+      if (Status st = solvePcg(h, pcgResponse_); !st) return st;
+      wv = h.transpose() * pcgResponse_;
+      wv = (0.5 * (wv + wv.transpose())).eval();
+      return {};
+    }
     chol_.solveHalf(h, half_);
     wv.setZero(half_.cols(), half_.cols());
     wv.selfadjointView<Eigen::Lower>().rankUpdate(half_.transpose());  // YᵀY, half the flops
     wv = wv.selfadjointView<Eigen::Lower>();
-    return;
+    return {};
   }
   // Warped: W_v = (H_v R̄) A₀⁻¹ (H_v R̄)ᵀ restricted to the nodes H_v touches.
   activeNodes_.clear();
@@ -187,6 +188,7 @@ void TissueSystem::compliance(const RowMatrix& hv, Eigen::MatrixXd& wv) {
   // H̃ has at most 12 entries a row: both products below are sparse × dense.
   const Eigen::MatrixXd t = restActive_ * activeH_.transpose();
   wv.noalias() = activeH_ * t;
+  return {};
 }
 
 void TissueSystem::response(const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) const {
@@ -194,6 +196,10 @@ void TissueSystem::response(const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) 
     Eigen::MatrixXd y = half_ * lambda, x;
     chol_.solveHalfBack(y, x);
     dx = x.col(0);
+    return;
+  }
+  if (mode_ == TissueSolverMode::pcg) {
+    dx = pcgResponse_ * lambda;
     return;
   }
   const Eigen::VectorXd g = activeH_.transpose() * lambda;  // R̄ᵀ H_vᵀ λ on the active DoFs

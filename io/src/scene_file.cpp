@@ -857,7 +857,8 @@ class SceneParser {
       const json& m = o["tissue_solver"];
       if (m == "exact") d.tissueSolver = engine::TissueSolverMode::exact;
       else if (m == "warped") d.tissueSolver = engine::TissueSolverMode::warped;
-      else fail(o.path("tissue_solver"), "must be \"exact\" or \"warped\", got " + describe(m));
+      else if (m == "pcg") d.tissueSolver = engine::TissueSolverMode::pcg;
+      else fail(o.path("tissue_solver"), "must be \"exact\", \"warped\" or \"pcg\", got " + describe(m));
     }
     engine::GaussSeidelSettings& s = d.solver;
     if (o.has("max_iterations")) s.maxIterations = integer(o["max_iterations"], o.path("max_iterations"), 1);

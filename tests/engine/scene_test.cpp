@@ -236,3 +236,26 @@ TEST(SceneInput, BadParametersAreNamed) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().find("100000"), std::string::npos) << s.error();
 }
+
+TEST(SceneModes, PcgTissueSolverMatchesTheDirectOne) {
+  auto exactDesc = coarseScene();
+  exactDesc.insertion.punctureForce = 0.005;
+  exactDesc.tissueSolver = ne::TissueSolverMode::exact;
+  auto pcgDesc = exactDesc;
+  pcgDesc.tissueSolver = ne::TissueSolverMode::pcg;
+  auto exact = ne::Scene::create(exactDesc), pcg = ne::Scene::create(pcgDesc);
+  ASSERT_TRUE(exact.ok() && pcg.ok());
+  ne::Pose pose = exact->robotPose();
+  for (int i = 0; i < 80; ++i) {  // through the puncture and 15 mm into the foam, drifting sideways
+    pose.position += ne::Vec3(0.25e-3, 0.02e-3, 0.0);
+    exact->setRobotPose(pose);
+    pcg->setRobotPose(pose);
+    ASSERT_TRUE(exact->step().ok()) << i;
+    auto r = pcg->step();
+    ASSERT_TRUE(r.ok()) << i << ": " << r.error();
+  }
+  ASSERT_TRUE(exact->insertion().punctured() && pcg->insertion().punctured());
+  // Both solve the same linear systems, one directly, one to a 1e-10 relative residual.
+  EXPECT_LT((exact->needle().positions() - pcg->needle().positions()).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LT((exact->tissue().positions() - pcg->tissue().positions()).cwiseAbs().maxCoeff(), 1e-8);
+}

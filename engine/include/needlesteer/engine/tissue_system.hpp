@@ -9,6 +9,9 @@
 //    A₀⁻¹ of the constrained nodes are computed once and cached, so W_v and the response cost a few
 //    small dense products. Each step stays an (inexact) Newton step on the exact forces, so the
 //    static solution is the same; only the path towards it differs.
+//  - pcg: the exact tangent, solved by a preconditioned conjugate gradient (the paper's choice for the
+//    tissue, §III-D-1), preconditioned by the warped rest factorisation; W_v from A_v⁻¹ H_vᵀ solved
+//    the same way. Exact to the CG tolerance; a reference for the direct solver, not a fast path.
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <unordered_map>
@@ -20,7 +23,7 @@
 
 namespace needlesteer::engine {
 
-enum class TissueSolverMode { exact, warped };
+enum class TissueSolverMode { exact, warped, pcg };
 
 class TissueSystem {
  public:
@@ -43,18 +46,25 @@ class TissueSystem {
   // Free motion (eq. 17 with λ = 0): rotations, then x_free = A_v⁻¹ (f_e + f_ext).
   Status freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree);
   // W_v = H_v A_v⁻¹ H_vᵀ for this step's H_v (rows × 3N); keeps what response() needs.
-  void compliance(const RowMatrix& hv, Eigen::MatrixXd& wv);
+  Status compliance(const RowMatrix& hv, Eigen::MatrixXd& wv);
   // dx = A_v⁻¹ H_vᵀ λ with the H_v of the last compliance().
   void response(const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) const;
   // x ← x + dx (fixed nodes never move).
   void applyIncrement(const Eigen::VectorXd& dx);
   long factorNonZeros() const { return chol_.factorNonZeros(); }
+  // pcg mode: relative residual to reach, and the iterations the last solve took.
+  void setPcgTolerance(double tol) { pcgTolerance_ = tol; }
+  int lastPcgIterations() const { return pcgIterations_; }
 
  private:
   TissueSystem(CorotationalTetraForceField field, std::vector<char> fixed);
   Status assembleAndFactorise();
   void updateNodalRotations();
   void ensureRestColumns(const std::vector<int>& nodes);
+  Status factoriseRest();
+  Status assembleCurrent();                                          // exact tangent into current_
+  void precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z) const;  // z = R̄ A₀⁻¹ R̄ᵀ r
+  Status solvePcg(const Eigen::MatrixXd& b, Eigen::MatrixXd& x);     // current_ x = b, column-wise
   Eigen::VectorXd rotateToRest(const Eigen::VectorXd& v) const;    // R̄ᵀ v
   void rotateFromRest(Eigen::VectorXd& v) const;                   // v ← R̄ v
 
@@ -72,6 +82,11 @@ class TissueSystem {
 
   // Exact mode: Y = L⁻¹ P H_vᵀ of the last compliance().
   Eigen::MatrixXd half_;
+  // PCG mode: the exact tangent and A_v⁻¹ H_vᵀ of the last compliance().
+  Eigen::SparseMatrix<double> current_;
+  Eigen::MatrixXd pcgResponse_;
+  double pcgTolerance_ = 1e-10;
+  int pcgIterations_ = 0;
   // Warped mode.
   std::vector<std::vector<std::pair<int, double>>> nodeElements_;  // per node: (element, volume)
   std::vector<Mat3> nodal_;                 // R̄ per node

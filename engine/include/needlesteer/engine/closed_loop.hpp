@@ -1,0 +1,107 @@
+#pragma once
+// The closed loop of the paper's synthetic validation (§VI-A, Fig. 11): the inverse controller's
+// simulation drives an INDEPENDENT plant simulation (its own parameters, mesh resolution and marker
+// noise seed). Each command:
+//   1. the controller (InverseController::command()) computes the robot pose X;
+//   2. the plant's robot moves to X (limited by the same velocity limit) and the plant takes one step;
+//   3. the plant's marker positions (its model points m̄ in its deformed mesh, plus Gaussian noise σ,
+//      optionally delayed by k commands) become the controller's observations (Scene::setObservations),
+//      used by the controller's next step (the corrective step of Fig. 11).
+// Ground truth is measured in the plant only: the distance from the plant's needle tip to the desired
+// trajectory embedded in the plant's mesh (the same physical curve, deformed with the plant), and at
+// the end the distances of the plant's inserted shaft nodes to it.
+//
+// Scenario: a plain struct with dotted-key overrides (applyOverride), the engine side of the JSON
+// scenario files of io/scenario_file.hpp (docs/scenario-format.md). SI units throughout.
+#include <string>
+#include <vector>
+
+#include "needlesteer/engine/inverse_controller.hpp"
+
+namespace needlesteer::engine {
+
+// One simulation of the loop (plant or controller).
+struct ModelParameters {
+  double tissueE = 1300.0;   // tissue.E [Pa]
+  double tissueNu = 0.45;    // tissue.nu (the paper gives none: a soft foam's usual value)
+  std::array<int, 3> cells{24, 6, 3};  // tissue.cells: 24 × 6 × 3 hexahedra = 2592 tetrahedra
+  TissueSolverMode solver = TissueSolverMode::warped;  // solver.tissue: warped (default) or exact
+  double muN = 0.1;          // mu_n
+  double dN = 0.007;         // d_n [m] (the paper prints 0.007 mm: a unit slip, see its 5–40 mm sweep)
+  double needleE = 200e9;    // needle.E [Pa]
+  double markerNoise = 0.0;  // markers.noise: σ of the Gaussian noise on each coordinate [m] (plant side)
+  int markerLatency = 0;     // markers.latency: observations delayed by this many commands (plant side)
+  unsigned markerSeed = 1;   // markers.seed (plant side)
+};
+
+struct Obstacle {
+  Vec3 center{0.060, 0.030, 0.005};  // a vertical cylinder through the foam (z axis) ...
+  double radius = 0.003;             // ... that the straight insertion along y = 30 mm would hit
+};
+
+struct Scenario {
+  std::string name = "paper";
+  std::vector<Vec3> trajectory;  // trajectory.points [m], in the rest configuration
+  bool hasObstacle = true;
+  Obstacle obstacle;
+  int maxCommands = 3000;        // max_commands
+  double eta = 0.2;              // controller.eta
+  double maxSpeed = 0.025;       // controller.max_speed [m/s]
+  ModelParameters plant, controller;
+};
+
+// The built-in scenario `paper` (§VI-A): the paper's foam and needle (paper_scene.hpp), ν = 0.45,
+// μ_n = 0.1, d_n = 7 mm, 25 markers, warped tissue solver, and a curved planar trajectory in the
+// foam's mid-plane z = 5 mm from just inside the entry (1, 30, 5) mm to 80 mm depth:
+// y = 30 mm + 10 mm (x / 80 mm)², ending 10 mm off the straight line. A straight insertion would hit
+// the obstacle, a vertical cylinder of radius 3 mm at (60, 30) mm; the curve passes 2.6 mm clear of it.
+// The needle cannot bend that much by itself in this foam: the robot must deform the foam.
+Scenario paperScenario();
+// The scenario's curved trajectory for a depth and lateral offset [m].
+std::vector<Vec3> paperTrajectory(double depth = 0.080, double lateralOffset = 0.010, int points = 17);
+
+// Sets one value by its dotted key. Model keys (tissue.E, tissue.nu, tissue.cells "24,6,3",
+// solver.tissue, mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed) apply to both
+// simulations, or to one with the prefix "plant." or "controller."; scenario keys: name,
+// trajectory.points "x,y,z;x,y,z;...", trajectory.paper "depth,offset", obstacle "x,y,z,r" or "none",
+// max_commands, controller.eta, controller.max_speed. An unknown key or a bad value is an error naming it.
+Status applyOverride(Scenario& scenario, const std::string& key, const std::string& value);
+Status applyOverride(ModelParameters& model, const std::string& key, const std::string& value);
+Status validate(const Scenario& scenario);
+
+SceneDescription sceneDescription(const ModelParameters& model);
+
+struct ClosedLoopSample {
+  int command = 0;
+  double depth = 0;          // plant: arc length of the tip's projection on its trajectory [m]
+  double tipError = 0;       // plant: tip to deformed trajectory [m]
+  bool inserted = false;     // the plant's needle has punctured the foam
+  Vec6 command6 = Vec6::Zero();  // dX
+  double controllerForce = 0;    // |λ| of the controller's last solve
+  double plantForce = 0;         // |λ| of the plant's step
+  double contactForce = 0;       // plant's tip contact force [N]
+  int plantRows = 0;             // constraint rows of the plant's step
+  ControllerStatus status = ControllerStatus::progressing;
+  Vec3 plantTip = Vec3::Zero();
+};
+
+struct ClosedLoopReport {
+  std::vector<ClosedLoopSample> samples;
+  double meanError = 0, maxError = 0;          // over the commands with the plant's needle inserted [m]
+  double finalDepth = 0;                        // [m]
+  double shaftMeanError = 0, shaftMaxError = 0;  // inserted plant shaft nodes at the end [m]
+  int shaftNodes = 0;
+  double obstacleClearance = 0;  // smallest distance from the plant's tip to the obstacle's surface [m]
+  int commands = 0;
+  int plantFailures = 0;         // plant steps that failed (rolled back, retried at the next command)
+  double commandsPerSecond = 0;  // controller's wall clock only
+  std::string status;            // progressing (max_commands hit), reached, stuck, plant_failed
+  std::string message;
+  JacobianSpace space = JacobianSpace::constraint;
+  double fm = 0, cd = 0, cc = 0, sc = 0, total = 0;  // medians per command [ms]
+  bool finite = true;
+};
+
+Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space = JacobianSpace::constraint);
+
+}  // namespace needlesteer::engine
