@@ -32,6 +32,8 @@ Command demoCommand();
 Command solveCommand();
 Command importCommand();
 Command phantomCommand();
+Command segmentCommand();
 Command benchCommand();
+Command insertCommand();
 
 }  // namespace needlesteer::cli

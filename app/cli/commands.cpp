@@ -3,7 +3,8 @@
 namespace needlesteer::cli {
 
 std::vector<Command> allCommands() {
-  return {versionCommand(), demoCommand(), solveCommand(), importCommand(), phantomCommand(), benchCommand()};
+  return {versionCommand(), demoCommand(),    solveCommand(), importCommand(),
+          phantomCommand(), segmentCommand(), benchCommand(), insertCommand()};
 }
 
 }  // namespace needlesteer::cli

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <deque>
 #include <limits>
 #include <random>
@@ -63,6 +62,15 @@ Status positive(const std::string& key, const std::string& value, double v) {
   return {};
 }
 
+// An error about a key without its prefix, named with it.
+Status withFullKey(Status st, const std::string& inner, const std::string& full) {
+  if (st) return st;
+  std::string m = st.error();
+  const auto at = m.find("'" + inner + "'");
+  if (at != std::string::npos) m.replace(at, inner.size() + 2, "'" + full + "'");
+  return makeError(m);
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -117,6 +125,12 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     }
     return {};
   }
+  if (key == "markers.hold") {
+    if (value == "1" || value == "true") m.holdMarkers = true;
+    else if (value == "0" || value == "false") m.holdMarkers = false;
+    else return badValue(key, value, "must be true or false");
+    return {};
+  }
   if (key == "markers.latency") {
     auto v = parseInt(key, value, 0);
     if (!v) return makeError(v.error());
@@ -151,8 +165,7 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
 
 Status applyOverride(Scenario& s, const std::string& key, const std::string& value) {
   if (key.rfind("plant.", 0) == 0) {
-    if (Status st = applyOverride(s.plant, key.substr(6), value); !st) return makeError("plant: " + st.error());
-    return {};
+    return withFullKey(applyOverride(s.plant, key.substr(6), value), key.substr(6), key);
   }
   if (key == "controller.eta" || key == "controller.max_speed") {
     auto v = parseNumber(key, value);
@@ -167,8 +180,7 @@ Status applyOverride(Scenario& s, const std::string& key, const std::string& val
     return {};
   }
   if (key.rfind("controller.", 0) == 0) {
-    if (Status st = applyOverride(s.controller, key.substr(11), value); !st) return makeError("controller: " + st.error());
-    return {};
+    return withFullKey(applyOverride(s.controller, key.substr(11), value), key.substr(11), key);
   }
   if (key == "name") {
     s.name = value;
@@ -275,7 +287,12 @@ Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace s
     ctlScene->setObservations(pending.front());
   };
   send();
-  if (std::getenv("NS_PIN")) plant->setObservations(observe());
+  // The plant's foam held at its markers' rest positions (see ModelParameters::holdMarkers).
+  if (scenario.plant.holdMarkers) {
+    std::vector<Vec3> rest;
+    for (const auto& p : plant->observations().modelPoints()) rest.push_back(p.position(plant->tissue().positions()));
+    plant->setObservations(rest);
+  }
 
   InverseControllerSettings set;
   set.eta = scenario.eta;

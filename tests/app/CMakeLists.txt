@@ -96,3 +96,41 @@ foreach(_case "import.exit2.no_path|import" "import.exit2.bad_option|import;x.nr
     COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   set_tests_properties(cli.${_name} PROPERTIES LABELS unit)
 endforeach()
+# segment (issue 5): the phantom written by cli.phantom.both, segmented into labels and geometry.
+add_test(NAME cli.segment.phantom_json
+  COMMAND ${_cli} segment ${_phantom_dir}/phantom.nrrd --out ${CMAKE_CURRENT_BINARY_DIR}/cli_segment --json)
+set_tests_properties(cli.segment.phantom_json PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
+  FIXTURES_SETUP cli_segment PASS_REGULAR_EXPRESSION
+  "\"centerline_length_mm\": 79\\.[0-9]+.*\"geometry\": \"[^\"]*geometry.json\".*\"labels\": \"[^\"]*labels.nrrd\".*\"markers\": 25.*\"obstacles\": 1.*\"warnings\": \\[\\]")
+add_test(NAME cli.segment.phantom_dicom_human COMMAND ${_cli} segment ${_phantom_dir}/dicom --out ${CMAKE_CURRENT_BINARY_DIR}/cli_segment_dicom)
+set_tests_properties(cli.segment.phantom_dicom_human PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
+  PASS_REGULAR_EXPRESSION "foam +7[0-9.]+ mm³.*markers +25.*obstacles +1")
+add_test(NAME cli.segment.labels_readable COMMAND ${_cli} import ${CMAKE_CURRENT_BINARY_DIR}/cli_segment/labels.nrrd --json)
+set_tests_properties(cli.segment.labels_readable PROPERTIES LABELS unit FIXTURES_REQUIRED cli_segment
+  PASS_REGULAR_EXPRESSION "\"size\": \\[[ \n]*260,[ \n]*140,[ \n]*40.*\"value_range\": \\[[ \n]*0,[ \n]*4")
+add_test(NAME cli.segment.exit1.missing
+  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=segment;${CMAKE_CURRENT_BINARY_DIR}/no_such.nrrd;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_segment_bad" -DEXPECT=1
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(cli.segment.exit1.missing PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "exit 1: needlesteer-cli: segment: cannot import '[^']*no_such.nrrd'")
+add_test(NAME cli.segment.exit2.no_out
+  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=segment;x.nrrd" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(cli.segment.exit2.no_out PROPERTIES LABELS unit)
+# insert (issue 4): the closed loop of Fig. 11 on the built-in scenario and on a file; bad keys.
+set(_scenarios ${PROJECT_SOURCE_DIR}/tests/data/scenarios)
+add_test(NAME cli.insert.json
+  COMMAND ${_cli} insert --scenario paper --controller tissue.E=1040 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_insert --json)
+set_tests_properties(cli.insert.json PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
+  "\"commands\": [1-9][0-9]*,.*\"commands_per_second\": [0-9.e+]+,.*\"final_depth_mm\": 7[0-9]\\..*\"jacobian_space\": \"constraint\".*\"max_error_mm\": 0\\.[0-9]+.*\"mean_error_mm\": 0\\.[0-9]+.*\"phase_ms\": {[^}]*\"cc\".*\"cd\".*\"fm\".*\"sc\".*\"total\".*\"shaft_max_error_mm\".*\"shaft_mean_error_mm\".*\"status\": \"(reached|stuck)\"")
+add_test(NAME cli.insert.file COMMAND ${_cli} insert --scenario ${_scenarios}/softer_controller.json --plant markers.noise=5e-5)
+set_tests_properties(cli.insert.file PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
+  "scenario softer-controller: .*tip error in the plant: mean 0\\.[0-9]+ mm.*commands/s")
+add_test(NAME cli.insert.exit2.bad_key
+  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=insert;--controller;tissue.Young=1000" -DEXPECT=2
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(cli.insert.exit2.bad_key PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "controller.tissue.Young")
+add_test(NAME cli.insert.exit1.bad_file
+  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=insert;--scenario;${_scenarios}/bad_key.json" -DEXPECT=1
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(cli.insert.exit1.bad_file PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
+  "bad_key.json: .*plant.tissue.Young")

@@ -32,6 +32,12 @@ struct ModelParameters {
   double markerNoise = 0.0;  // markers.noise: σ of the Gaussian noise on each coordinate [m] (plant side)
   int markerLatency = 0;     // markers.latency: observations delayed by this many commands (plant side)
   unsigned markerSeed = 1;   // markers.seed (plant side)
+  // markers.hold (plant side): the plant's foam is held at its 25 markers' rest positions, as the
+  // forward scenes of the engine are (forward_benchmark.cpp). Without it, the plant's plate, fixed at
+  // its corner edges only, buckles vertically under the axial friction from about 15 mm of insertion
+  // (the tip oscillates by ±4 mm in z from one step to the next, then the step diverges), which a
+  // one-step-per-command quasi-static plant cannot follow. Default true; false to study it.
+  bool holdMarkers = true;
 };
 
 struct Obstacle {
@@ -61,7 +67,7 @@ Scenario paperScenario();
 std::vector<Vec3> paperTrajectory(double depth = 0.080, double lateralOffset = 0.010, int points = 17);
 
 // Sets one value by its dotted key. Model keys (tissue.E, tissue.nu, tissue.cells "24,6,3",
-// solver.tissue, mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed) apply to both
+// solver.tissue, mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed, markers.hold) apply to both
 // simulations, or to one with the prefix "plant." or "controller."; scenario keys: name,
 // trajectory.points "x,y,z;x,y,z;...", trajectory.paper "depth,offset", obstacle "x,y,z,r" or "none",
 // max_commands, controller.eta, controller.max_speed. An unknown key or a bad value is an error naming it.

@@ -1,0 +1,129 @@
+// needlesteer-cli insert: the closed loop of the paper's Fig. 11 (engine/closed_loop.hpp) on a scenario.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "needlesteer/io/scenario_file.hpp"
+
+namespace needlesteer::cli {
+
+namespace {
+
+int usageError(const std::string& message) {
+  std::cerr << "needlesteer-cli: insert: " << message << '\n';
+  return kExitUsage;
+}
+
+nlohmann::json metrics(const engine::ClosedLoopReport& r, const engine::Scenario& s) {
+  return {{"scenario", s.name},
+          {"mean_error_mm", r.meanError * 1e3},
+          {"max_error_mm", r.maxError * 1e3},
+          {"final_depth_mm", r.finalDepth * 1e3},
+          {"shaft_mean_error_mm", r.shaftMeanError * 1e3},
+          {"shaft_max_error_mm", r.shaftMaxError * 1e3},
+          {"shaft_nodes", r.shaftNodes},
+          {"obstacle_clearance_mm", r.obstacleClearance * 1e3},
+          {"commands", r.commands},
+          {"commands_per_second", r.commandsPerSecond},
+          {"plant_failures", r.plantFailures},
+          {"status", r.status},
+          {"message", r.message},
+          {"finite", r.finite},
+          {"jacobian_space", engine::toString(r.space)},
+          {"phase_ms", {{"fm", r.fm}, {"cd", r.cd}, {"cc", r.cc}, {"sc", r.sc}, {"total", r.total}}},
+          {"plant", {{"tissue_E", s.plant.tissueE}, {"tissue_nu", s.plant.tissueNu}, {"mu_n", s.plant.muN},
+                     {"d_n", s.plant.dN}, {"needle_E", s.plant.needleE}, {"markers_noise", s.plant.markerNoise}}},
+          {"controller", {{"tissue_E", s.controller.tissueE}, {"tissue_nu", s.controller.tissueNu},
+                          {"mu_n", s.controller.muN}, {"d_n", s.controller.dN}, {"needle_E", s.controller.needleE}}}};
+}
+
+bool writeTimeSeries(const engine::ClosedLoopReport& r, const std::filesystem::path& file) {
+  std::ofstream out(file);
+  if (!out) return false;
+  out << "command,depth_mm,tip_error_mm,inserted,dx_mm,dy_mm,dz_mm,rx_rad,ry_rad,rz_rad,controller_force_n,"
+         "plant_force_n,contact_force_n,tip_x_mm,tip_y_mm,tip_z_mm,status\n";
+  for (const auto& q : r.samples) {
+    char line[512];
+    std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6f,%.6f,%.6f,%s\n",
+                  q.command, q.depth * 1e3, q.tipError * 1e3, q.inserted ? 1 : 0, q.command6[0] * 1e3,
+                  q.command6[1] * 1e3, q.command6[2] * 1e3, q.command6[3], q.command6[4], q.command6[5],
+                  q.controllerForce, q.plantForce, q.contactForce, q.plantTip.x() * 1e3, q.plantTip.y() * 1e3,
+                  q.plantTip.z() * 1e3, engine::toString(q.status));
+    out << line;
+  }
+  return static_cast<bool>(out);
+}
+
+}  // namespace
+
+Command insertCommand() {
+  Command c;
+  c.name = "insert";
+  c.summary = "closed-loop insertion (paper Fig. 11): the inverse controller drives an independent plant simulation";
+  c.options = {{"scenario", true, false, "'paper' (built in) or a scenario file (docs/scenario-format.md)", "NAME|FILE"},
+               {"plant", true, true, "set a plant parameter, e.g. tissue.E=1300 (repeatable)", "KEY=VALUE"},
+               {"controller", true, true, "set a controller parameter, e.g. tissue.E=1040 (repeatable)", "KEY=VALUE"},
+               {"jacobian", true, false, "constraint (default) or motion", "SPACE"},
+               {"out", true, false, "folder for report.json and timeseries.csv (created if needed)", "DIR"},
+               {"json", false, false, "print one JSON object"}};
+  c.run = [](const ParsedArgs& args) {
+    const std::string name = args.value("scenario").value_or("paper");
+    auto scenario = io::loadScenario(name);
+    if (!scenario) {
+      std::cerr << "needlesteer-cli: insert: " << scenario.error() << '\n';
+      return kExitFailure;
+    }
+    for (const char* side : {"plant", "controller"}) {
+      for (const auto& kv : args.values(side)) {
+        const auto eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0) return usageError("--" + std::string(side) + " needs KEY=VALUE, got '" + kv + "'");
+        const std::string key = std::string(side) + "." + kv.substr(0, eq);
+        if (auto st = engine::applyOverride(*scenario, key, kv.substr(eq + 1)); !st) return usageError(st.error());
+      }
+    }
+    engine::JacobianSpace space = engine::JacobianSpace::constraint;
+    const std::string j = args.value("jacobian").value_or("constraint");
+    if (j == "motion") space = engine::JacobianSpace::motion;
+    else if (j != "constraint") return usageError("--jacobian must be constraint or motion, got '" + j + "'");
+    const auto out = args.value("out");
+    auto r = engine::runClosedLoop(*scenario, space);
+    if (!r) {
+      std::cerr << "needlesteer-cli: insert: " << r.error() << '\n';
+      return kExitFailure;
+    }
+    const nlohmann::json m = metrics(*r, *scenario);
+    if (out && !out->empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(*out, ec);
+      std::ofstream rep(std::filesystem::path(*out) / "report.json");
+      if (ec || !rep) {
+        std::cerr << "needlesteer-cli: insert: cannot write into '" << *out << "'\n";
+        return kExitFailure;
+      }
+      rep << m.dump(2) << '\n';
+      if (!writeTimeSeries(*r, std::filesystem::path(*out) / "timeseries.csv")) {
+        std::cerr << "needlesteer-cli: insert: cannot write timeseries.csv into '" << *out << "'\n";
+        return kExitFailure;
+      }
+    }
+    if (args.has("json")) {
+      std::cout << m.dump(2) << '\n';
+    } else {
+      std::printf("scenario %s: %s after %d commands (%s)\n", scenario->name.c_str(), r->status.c_str(), r->commands,
+                  r->message.c_str());
+      std::printf("  tip error in the plant: mean %.3f mm, max %.3f mm; depth %.2f mm\n", r->meanError * 1e3,
+                  r->maxError * 1e3, r->finalDepth * 1e3);
+      std::printf("  shaft error: mean %.3f mm, max %.3f mm (%d nodes)\n", r->shaftMeanError * 1e3,
+                  r->shaftMaxError * 1e3, r->shaftNodes);
+      std::printf("  %.0f commands/s (%s-space Jacobian), median ms: FM %.3f CD %.3f CC %.3f SC %.3f total %.3f\n",
+                  r->commandsPerSecond, engine::toString(r->space), r->fm, r->cd, r->cc, r->sc, r->total);
+    }
+    return kExitOk;
+  };
+  return c;
+}
+
+}  // namespace needlesteer::cli

@@ -1,0 +1,18 @@
+#pragma once
+// Scenario files (docs/scenario-format.md): the closed loop of engine/closed_loop.hpp as JSON, SI units.
+// The file is flattened to the dotted keys of engine::applyOverride, applied to the built-in scenario
+// `paper` ("model" first, to both simulations, then "plant" and "controller"), so every key of the
+// command line's --plant/--controller is a path in the file and unknown keys are errors.
+#include <string>
+
+#include "needlesteer/engine/closed_loop.hpp"
+
+namespace needlesteer::io {
+
+// `name` is what errors use (the file name).
+engine::Result<engine::Scenario> parseScenarioJson(const std::string& text, const std::string& name);
+engine::Result<engine::Scenario> readScenarioFile(const std::string& path);
+// "paper" or a file.
+engine::Result<engine::Scenario> loadScenario(const std::string& nameOrPath);
+
+}  // namespace needlesteer::io

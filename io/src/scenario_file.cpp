@@ -1,0 +1,108 @@
+#include "needlesteer/io/scenario_file.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace needlesteer::io {
+
+namespace {
+
+using engine::makeError;
+using nlohmann::json;
+
+// A JSON value as the text applyOverride reads: numbers, "a,b,c" for a number array, "x,y,z;x,y,z"
+// for an array of arrays, strings as they are, booleans as true/false.
+engine::Result<std::string> toText(const json& v, const std::string& key) {
+  std::ostringstream s;
+  s.precision(17);
+  if (v.is_number()) {
+    s << v.get<double>();
+    return s.str();
+  }
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return std::string(v.get<bool>() ? "true" : "false");
+  if (v.is_array()) {
+    std::string out;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (v[i].is_array()) {
+        auto inner = toText(v[i], key);
+        if (!inner) return inner;
+        out += (i ? ";" : "") + *inner;
+      } else if (v[i].is_number()) {
+        s.str("");
+        s << v[i].get<double>();
+        out += (i ? "," : "") + s.str();
+      } else {
+        return makeError(key + ": array items must be numbers or arrays of numbers");
+      }
+    }
+    return out;
+  }
+  return makeError(key + ": unexpected value " + v.dump());
+}
+
+engine::Status apply(const json& obj, const std::string& prefix, engine::Scenario& s, const std::string& name) {
+  for (const auto& [k, v] : obj.items()) {
+    const std::string key = prefix.empty() ? k : prefix + "." + k;
+    // Objects nest, except obstacle (an object of its own) and trajectory.points (an array).
+    if (v.is_object() && key != "obstacle") {
+      if (engine::Status st = apply(v, key, s, name); !st) return st;
+      continue;
+    }
+    std::string text;
+    if (key == "obstacle" && v.is_object()) {
+      if (!v.contains("center") || !v.contains("radius") || v.size() != 2)
+        return makeError(name + ": obstacle: expected {\"center\": [x, y, z], \"radius\": r}");
+      auto c = toText(v["center"], key);
+      auto r = toText(v["radius"], key);
+      if (!c || !r) return makeError(name + ": obstacle: bad center or radius");
+      text = *c + "," + *r;
+    } else if (key == "obstacle" && v.is_null()) {
+      text = "none";
+    } else {
+      auto t = toText(v, key);
+      if (!t) return makeError(name + ": " + t.error());
+      text = *t;
+    }
+    if (engine::Status st = engine::applyOverride(s, key, text); !st) return makeError(name + ": " + st.error());
+  }
+  return {};
+}
+
+}  // namespace
+
+engine::Result<engine::Scenario> parseScenarioJson(const std::string& text, const std::string& name) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    return makeError(name + ": malformed JSON: " + e.what());
+  }
+  if (!j.is_object()) return makeError(name + ": a scenario is a JSON object");
+  engine::Scenario s = engine::paperScenario();
+  if (j.contains("model")) {
+    if (!j["model"].is_object()) return makeError(name + ": model must be an object");
+    if (engine::Status st = apply(j["model"], "", s, name); !st) return makeError(st.error());
+  }
+  json rest = j;
+  rest.erase("model");
+  if (engine::Status st = apply(rest, "", s, name); !st) return makeError(st.error());
+  if (engine::Status st = engine::validate(s); !st) return makeError(name + ": " + st.error());
+  return s;
+}
+
+engine::Result<engine::Scenario> readScenarioFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return makeError(path + ": cannot open the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseScenarioJson(ss.str(), path);
+}
+
+engine::Result<engine::Scenario> loadScenario(const std::string& nameOrPath) {
+  if (nameOrPath == "paper") return engine::paperScenario();
+  return readScenarioFile(nameOrPath);
+}
+
+}  // namespace needlesteer::io
