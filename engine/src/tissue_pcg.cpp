@@ -21,14 +21,7 @@ Status TissueSystem::factoriseRest() {
 
 Status TissueSystem::assembleCurrent() {
   if (current_.nonZeros() == 0) current_ = a_;  // same pattern
-  if (Status st = field_.assembleInto(current_); !st) return st;
-  double* values = current_.valuePtr();
-  for (int d = 0; d < dofCount(); ++d) values[diagonalIndex_[static_cast<size_t>(d)]] += regularisation_[d];
-  for (int k : fixedEntries_) values[k] = 0.0;
-  for (int node = 0; node < nodeCount(); ++node)
-    if (fixed_[static_cast<size_t>(node)])
-      for (int c = 0; c < 3; ++c) values[diagonalIndex_[static_cast<size_t>(3 * node + c)]] = 1.0;
-  return {};
+  return assembleSystem(current_);
 }
 
 void TissueSystem::precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z) const {

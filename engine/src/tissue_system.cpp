@@ -50,15 +50,20 @@ void TissueSystem::setMode(TissueSolverMode mode) {
   restFactorised_ = false;
 }
 
-Status TissueSystem::assembleAndFactorise() {
-  if (Status st = field_.assembleInto(a_); !st) return st;
-  double* values = a_.valuePtr();
+Status TissueSystem::assembleSystem(Eigen::SparseMatrix<double>& a) const {
+  if (Status st = field_.assembleInto(a); !st) return st;
+  double* values = a.valuePtr();
   for (int d = 0; d < dofCount(); ++d) values[diagonalIndex_[static_cast<size_t>(d)]] += regularisation_[d];
   // Dirichlet nodes: identity rows and columns, zero right-hand side (their increment is zero).
   for (int k : fixedEntries_) values[k] = 0.0;
   for (int node = 0; node < nodeCount(); ++node)
     if (fixed_[static_cast<size_t>(node)])
       for (int c = 0; c < 3; ++c) values[diagonalIndex_[static_cast<size_t>(3 * node + c)]] = 1.0;
+  return {};
+}
+
+Status TissueSystem::assembleAndFactorise() {
+  if (Status st = assembleSystem(a_); !st) return st;
   if (!analysed_) {
     if (Status st = chol_.analyze(a_); !st) return st;
     analysed_ = true;

@@ -58,6 +58,9 @@ class TissueSystem {
 
  private:
   TissueSystem(CorotationalTetraForceField field, std::vector<char> fixed);
+  // A = M_v + R K Rᵀ with the Dirichlet rows and columns set to the identity, into a matrix of the
+  // stiffness pattern.
+  Status assembleSystem(Eigen::SparseMatrix<double>& a) const;
   Status assembleAndFactorise();
   void updateNodalRotations();
   void ensureRestColumns(const std::vector<int>& nodes);
