@@ -33,6 +33,7 @@ Command solveCommand();
 Command importCommand();
 Command phantomCommand();
 Command segmentCommand();
+Command meshCommand();
 Command benchCommand();
 Command insertCommand();
 

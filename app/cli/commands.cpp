@@ -4,7 +4,8 @@ namespace needlesteer::cli {
 
 std::vector<Command> allCommands() {
   return {versionCommand(), demoCommand(),    solveCommand(), importCommand(),
-          phantomCommand(), segmentCommand(), benchCommand(), insertCommand()};
+          phantomCommand(), segmentCommand(), meshCommand(),
+          benchCommand(),   insertCommand()};
 }
 
 }  // namespace needlesteer::cli

@@ -83,8 +83,12 @@ MeshHandOver bindToMesh(const engine::TetMesh& mesh, const std::vector<std::arra
     if (auto sp = engine::closestSurfacePoint(surface, x, Vec3(m[0], m[1], m[2]) * kMmToM)) h.markers.push_back(*sp);
   }
   for (const auto& c : centerlineMm) {
-    if (auto e = engine::locatePoint(mesh.tets, x, Vec3(c[0], c[1], c[2]) * kMmToM, 1e-9)) {
+    const Vec3 p = Vec3(c[0], c[1], c[2]) * kMmToM;
+    // A point on the surface (the entry) may miss by rounding: accept 0.1 % of an element outside it.
+    if (auto e = engine::locatePoint(mesh.tets, x, p, 1e-9)) {
       h.trajectory.push_back(*e);
+    } else if (auto e2 = engine::locatePoint(mesh.tets, x, p, 1e-3)) {
+      h.trajectory.push_back(*e2);
     } else {
       ++h.trajectoryOutside;
     }

@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <queue>
+#include <unordered_map>
 #include <utility>
 
 namespace needlesteer::io {
@@ -186,23 +187,27 @@ struct BrightComponent {
 };
 
 // Geodesic (26-neighbour, Euclidean step lengths) distances from `source` within the voxel set.
-std::vector<double> dijkstra(const Grid& g, const Volume& vol, const std::vector<int>& local,
-                             const std::vector<std::size_t>& voxels, std::size_t sourceLocal) {
+using LocalIndex = std::unordered_map<std::size_t, std::size_t>;
+
+std::vector<double> dijkstra(const Grid& g, const Volume& vol, const LocalIndex& local,
+                             const std::vector<std::size_t>& voxels, const std::vector<std::size_t>& sources) {
   std::vector<double> d(voxels.size(), std::numeric_limits<double>::infinity());
   using Item = std::pair<double, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
-  d[sourceLocal] = 0.0;
-  q.push({0.0, sourceLocal});
+  for (std::size_t s : sources) {
+    d[s] = 0.0;
+    q.push({0.0, s});
+  }
   while (!q.empty()) {
     const auto [dv, a] = q.top();
     q.pop();
     if (dv > d[a]) continue;
     g.forNeighbours(voxels[a], true, [&](std::size_t u, int di, int dj, int dk) {
-      const int b = local[u];
-      if (b < 0) return;
+      const auto it = local.find(u);
+      if (it == local.end()) return;
+      const std::size_t bb = it->second;
       const double step = std::sqrt(di * di * vol.spacing[0] * vol.spacing[0] + dj * dj * vol.spacing[1] * vol.spacing[1] +
                                     dk * dk * vol.spacing[2] * vol.spacing[2]);
-      const auto bb = static_cast<std::size_t>(b);
       if (dv + step < d[bb]) {
         d[bb] = dv + step;
         q.push({d[bb], bb});
@@ -237,53 +242,14 @@ Volume labelsAsVolume(const LabelImage& labels) {
   return v;
 }
 
-engine::Result<Segmentation> segment(const Volume& vol, const SegmentationOptions& o) {
-  if (vol.empty() || vol.size[0] < 3 || vol.size[1] < 3 || vol.size[2] < 3) {
-    return makeError("cannot segment: the volume is empty or thinner than 3 voxels along an axis");
-  }
-  if (vol.voxels.size() != static_cast<std::size_t>(vol.size[0]) * static_cast<std::size_t>(vol.size[1]) *
-                               static_cast<std::size_t>(vol.size[2])) {
-    return makeError("cannot segment: the voxel count does not match the volume's size");
-  }
-  auto stop = [&](double fraction) {
-    if (o.cancel && o.cancel->load()) return true;
-    return o.progress && !o.progress(fraction);
-  };
+// Everything after the foam's first mask, on the crop around the foam (markers included).
+engine::Status segmentRegion(const Volume& vol, Mask foam, const SegmentationOptions& o,
+                             const std::function<bool(double)>& stop, Segmentation& seg) {
   const auto cancelled = [] { return makeError("segmentation cancelled"); };
   const Grid g(vol.size);
   const std::size_t n = g.count();
-  Segmentation seg;
-  if (!vol.modality.empty() && vol.modality != "CT") {
-    seg.warnings.push_back("the image's modality is " + vol.modality + ", not CT: thresholds assume HU");
-  }
-  const auto [lo, hi] = vol.valueRange();
-  std::size_t airCount = 0;
-  for (Voxel x : vol.voxels) airCount += x <= o.foamThresholdHu ? 1 : 0;
-  if (airCount == 0) {
-    return makeError("cannot segment: no voxel is air (≤ " + std::to_string(int(o.foamThresholdHu)) +
-                     " HU; values span " + std::to_string(lo) + " … " + std::to_string(hi) +
-                     "): is this a CT in Hounsfield units?");
-  }
-  if (stop(0.05)) return cancelled();
-
-  // Foam: (air, bright) threshold, opened by a 3×3×3 box (markers' rims and noise go), largest component.
-  Mask bright(n), mask(n);
-  for (std::size_t v = 0; v < n; ++v) {
-    bright[v] = vol.voxels[v] > o.brightThresholdHu ? 1 : 0;
-    mask[v] = (vol.voxels[v] > o.foamThresholdHu && !bright[v]) ? 1 : 0;
-  }
-  mask = boxFilter(g, boxFilter(g, std::move(mask), true), false);
-  if (stop(0.2)) return cancelled();
-  std::vector<int> sizes;
-  std::vector<int> cc = components(g, mask, false, sizes);
-  if (sizes.size() <= 1) {
-    return makeError("cannot segment: no foam (a region between " + std::to_string(int(o.foamThresholdHu)) +
-                     " and " + std::to_string(int(o.brightThresholdHu)) + " HU) in the image");
-  }
-  const auto largest = static_cast<int>(std::max_element(sizes.begin() + 1, sizes.end()) - sizes.begin());
-  Mask foam(n);
-  for (std::size_t v = 0; v < n; ++v) foam[v] = cc[v] == largest ? 1 : 0;
-  if (stop(0.35)) return cancelled();
+  Mask bright(n);
+  for (std::size_t v = 0; v < n; ++v) bright[v] = vol.voxels[v] > o.brightThresholdHu ? 1 : 0;
 
   // Bright components: the thread lies inside the foam, the markers outside it.
   std::vector<int> brightSizes;
@@ -410,10 +376,10 @@ engine::Result<Segmentation> segment(const Volume& vol, const SegmentationOption
   for (std::size_t id = 1; id < comps.size(); ++id) {
     const auto& c = comps[id];
     if (c.insideFraction <= 0.5 || c.extentMm < o.minThreadLength) continue;
-    std::vector<int> local(n, -1);
-    for (std::size_t a = 0; a < c.voxels.size(); ++a) local[c.voxels[a]] = static_cast<int>(a);
-    const std::size_t endA = farthest(dijkstra(g, vol, local, c.voxels, 0));
-    const std::vector<double> dA = dijkstra(g, vol, local, c.voxels, endA);
+    LocalIndex local;
+    for (std::size_t a = 0; a < c.voxels.size(); ++a) local.emplace(c.voxels[a], a);
+    const std::size_t endA = farthest(dijkstra(g, vol, local, c.voxels, {0}));
+    const std::vector<double> dA = dijkstra(g, vol, local, c.voxels, {endA});
     const std::size_t endB = farthest(dA);
     if (dA[endB] <= threadSpan) continue;
     // The entry is the end with more air (outside the foam) around it.
@@ -429,7 +395,19 @@ engine::Result<Segmentation> segment(const Volume& vol, const SegmentationOption
     };
     threadId = id;
     threadSpan = dA[endB];
-    threadDist = airAround(endB) > airAround(endA) ? dijkstra(g, vol, local, c.voxels, endB) : dA;
+    const std::size_t entry = airAround(endB) > airAround(endA) ? endB : endA;
+    // Distances from the whole cut face at the entry (the thread's voxels that touch the air there), so
+    // that the slabs lie across the thread from the first one on.
+    const std::vector<double> dEntry = entry == endA ? dA : dijkstra(g, vol, local, c.voxels, {entry});
+    std::vector<std::size_t> face;
+    for (std::size_t a = 0; a < c.voxels.size(); ++a) {
+      if (dEntry[a] > 4.0 * o.centerlineStep) continue;
+      bool air = false;
+      g.forNeighbours(c.voxels[a], false, [&](std::size_t u, int, int, int) { air = air || !foam[u]; });
+      if (air) face.push_back(a);
+    }
+    if (face.empty()) face.push_back(entry);
+    threadDist = dijkstra(g, vol, local, c.voxels, face);
   }
   if (stop(0.75)) return cancelled();
   if (threadId == 0) {
@@ -439,7 +417,7 @@ engine::Result<Segmentation> segment(const Volume& vol, const SegmentationOption
     const auto& c = comps[threadId];
     for (std::size_t v : c.voxels) L[v] = kLabelThread;
     // Slabs of geodesic distance; the voxels within 2 of the thread take their nearest thread voxel's.
-    std::vector<double> d(n, -1.0);
+    std::unordered_map<std::size_t, double> d;
     std::vector<std::size_t> frontier;
     for (std::size_t a = 0; a < c.voxels.size(); ++a) {
       d[c.voxels[a]] = threadDist[a];
@@ -450,8 +428,8 @@ engine::Result<Segmentation> segment(const Volume& vol, const SegmentationOption
       std::vector<std::size_t> next;
       for (std::size_t v : frontier) {
         g.forNeighbours(v, true, [&](std::size_t u, int, int, int) {
-          if (d[u] >= 0.0 || bright[u]) return;
-          d[u] = d[v];
+          if (bright[u] || d.count(u)) return;
+          d[u] = d.at(v);
           next.push_back(u);
         });
       }
@@ -462,7 +440,7 @@ engine::Result<Segmentation> segment(const Volume& vol, const SegmentationOption
     std::vector<P3> sum(bins, P3{0, 0, 0});
     std::vector<double> weight(bins, 0.0);
     for (std::size_t v : region) {
-      const auto b = std::min(bins - 1, static_cast<std::size_t>(d[v] / o.centerlineStep));
+      const auto b = std::min(bins - 1, static_cast<std::size_t>(d.at(v) / o.centerlineStep));
       const double w = vol.voxels[v] - background(v);
       const P3 p = physical(vol, g, v);
       for (int a = 0; a < 3; ++a) sum[b][a] += w * p[a];
@@ -481,6 +459,24 @@ engine::Result<Segmentation> segment(const Volume& vol, const SegmentationOption
       }
       for (double& x : p) x /= (2 * h + 1);
       seg.centerline.push_back(p);
+    }
+    // The entry point on the foam's surface: the centerline's first tangent followed out of the foam.
+    if (seg.centerline.size() > 4) {
+      const P3 a = seg.centerline.front();
+      const P3& b = seg.centerline[4];
+      P3 t{a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+      const double len = std::hypot(t[0], t[1], t[2]);
+      const double step = 0.02 * std::min({vol.spacing[0], vol.spacing[1], vol.spacing[2]});
+      for (double s = step; len > 0 && s < 2.0 * o.centerlineStep; s += step) {
+        const P3 p{a[0] + t[0] / len * s, a[1] + t[1] / len * s, a[2] + t[2] / len * s};
+        const auto q = vol.nearestIndex(p);
+        if (!vol.contains(q[0], q[1], q[2]) || !foam[g.index(q[0], q[1], q[2])]) {
+          const double back = s - step;  // the last sample inside: the point stays in the foam
+          seg.centerline.insert(seg.centerline.begin(),
+                                P3{a[0] + t[0] / len * back, a[1] + t[1] / len * back, a[2] + t[2] / len * back});
+          break;
+        }
+      }
     }
     for (std::size_t i = 1; i < seg.centerline.size(); ++i) {
       const P3& a = seg.centerline[i - 1];
@@ -548,7 +544,108 @@ engine::Result<Segmentation> segment(const Volume& vol, const SegmentationOption
   });
   if (seg.markers.empty()) seg.warnings.push_back("no marker found on the foam's surface");
   if (stop(1.0)) return cancelled();
+  return {};
+}
+
+engine::Result<Segmentation> segment(const Volume& vol, const SegmentationOptions& o) {
+  if (vol.empty() || vol.size[0] < 3 || vol.size[1] < 3 || vol.size[2] < 3) {
+    return makeError("cannot segment: the volume is empty or thinner than 3 voxels along an axis");
+  }
+  if (vol.voxels.size() != static_cast<std::size_t>(vol.size[0]) * static_cast<std::size_t>(vol.size[1]) *
+                               static_cast<std::size_t>(vol.size[2])) {
+    return makeError("cannot segment: the voxel count does not match the volume's size");
+  }
+  const std::function<bool(double)> stop = [&](double fraction) {
+    if (o.cancel && o.cancel->load()) return true;
+    return o.progress && !o.progress(fraction);
+  };
+  const auto cancelled = [] { return makeError("segmentation cancelled"); };
+  const Grid g(vol.size);
+  const std::size_t n = g.count();
+  Segmentation seg;
+  if (!vol.modality.empty() && vol.modality != "CT") {
+    seg.warnings.push_back("the image's modality is " + vol.modality + ", not CT: thresholds assume HU");
+  }
+  const auto [lo, hi] = vol.valueRange();
+  std::size_t airCount = 0;
+  for (Voxel x : vol.voxels) airCount += x <= o.foamThresholdHu ? 1 : 0;
+  if (airCount == 0) {
+    return makeError("cannot segment: no voxel is air (≤ " + std::to_string(int(o.foamThresholdHu)) +
+                     " HU; values span " + std::to_string(lo) + " … " + std::to_string(hi) +
+                     "): is this a CT in Hounsfield units?");
+  }
+  if (stop(0.05)) return cancelled();
+
+  // Foam: (air, bright) threshold, opened by a 3×3×3 box (markers' rims and noise go), largest component.
+  Mask bright(n), mask(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    bright[v] = vol.voxels[v] > o.brightThresholdHu ? 1 : 0;
+    mask[v] = (vol.voxels[v] > o.foamThresholdHu && !bright[v]) ? 1 : 0;
+  }
+  mask = boxFilter(g, boxFilter(g, std::move(mask), true), false);
+  if (stop(0.2)) return cancelled();
+  std::vector<int> sizes;
+  std::vector<int> cc = components(g, mask, false, sizes);
+  if (sizes.size() <= 1) {
+    return makeError("cannot segment: no foam (a region between " + std::to_string(int(o.foamThresholdHu)) +
+                     " and " + std::to_string(int(o.brightThresholdHu)) + " HU) in the image");
+  }
+  const auto largest = static_cast<int>(std::max_element(sizes.begin() + 1, sizes.end()) - sizes.begin());
+  Mask foam(n);
+  for (std::size_t v = 0; v < n; ++v) foam[v] = cc[v] == largest ? 1 : 0;
+  if (stop(0.35)) return cancelled();
+  // The rest runs on the foam's bounding box grown by a marker's size and a few voxels.
+  std::array<int, 3> clo{vol.size}, chi{-1, -1, -1};
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!foam[v]) continue;
+    const auto p = g.ijk(v);
+    for (int a = 0; a < 3; ++a) {
+      clo[a] = std::min(clo[a], p[a]);
+      chi[a] = std::max(chi[a], p[a]);
+    }
+  }
+  Volume sub;
+  sub.spacing = vol.spacing;
+  sub.direction = vol.direction;
+  sub.modality = vol.modality;
+  for (int a = 0; a < 3; ++a) {
+    if (clo[a] == 0 || chi[a] == vol.size[a] - 1) {
+      return makeError("cannot segment: the foam touches the image's border (no air around it): is this a CT "
+                       "of the phantom in Hounsfield units?");
+    }
+    const int margin = static_cast<int>(std::ceil(o.maxMarkerDiameter / vol.spacing[a])) + 3;
+    clo[a] = std::max(0, clo[a] - margin);
+    chi[a] = std::min(vol.size[a] - 1, chi[a] + margin);
+    sub.size[a] = chi[a] - clo[a] + 1;
+  }
+  sub.origin = vol.indexToPhysical({double(clo[0]), double(clo[1]), double(clo[2])});
+  const Grid sg(sub.size);
+  sub.voxels.resize(sg.count());
+  Mask subFoam(sg.count());
+  for (int k = 0; k < sub.size[2]; ++k)
+    for (int j = 0; j < sub.size[1]; ++j)
+      for (int i = 0; i < sub.size[0]; ++i) {
+        const std::size_t from = g.index(i + clo[0], j + clo[1], k + clo[2]);
+        sub.voxels[sg.index(i, j, k)] = vol.voxels[from];
+        subFoam[sg.index(i, j, k)] = foam[from];
+      }
+  Mask().swap(foam);
+  if (auto st = segmentRegion(sub, std::move(subFoam), o, stop, seg); !st) return makeError(st.error());
+  // The labels back on the whole image's grid.
+  LabelImage full;
+  full.size = vol.size;
+  full.spacing = vol.spacing;
+  full.origin = vol.origin;
+  full.direction = vol.direction;
+  full.labels.assign(n, kLabelAir);
+  for (int k = 0; k < sub.size[2]; ++k)
+    for (int j = 0; j < sub.size[1]; ++j)
+      for (int i = 0; i < sub.size[0]; ++i) {
+        full.labels[g.index(i + clo[0], j + clo[1], k + clo[2])] = seg.labels.labels[sg.index(i, j, k)];
+      }
+  seg.labels = std::move(full);
   return seg;
 }
+
 
 }  // namespace needlesteer::io

@@ -68,8 +68,9 @@ Crop crop(const LabelImage& im) {
         const std::size_t s = static_cast<std::size_t>(si) +
                               static_cast<std::size_t>(im.size[0]) *
                                   (static_cast<std::size_t>(sj) + static_cast<std::size_t>(im.size[1]) * sk);
-        c.labels[static_cast<std::size_t>(i) + static_cast<std::size_t>(c.size[0]) * (j + static_cast<std::size_t>(c.size[1]) * k)] =
-            tissueLabel(im.labels[s]);
+        const std::size_t d = static_cast<std::size_t>(i) +
+                              static_cast<std::size_t>(c.size[0]) * (j + static_cast<std::size_t>(c.size[1]) * k);
+        c.labels[d] = tissueLabel(im.labels[s]);
       }
   return c;
 }
@@ -145,8 +146,9 @@ engine::Result<TetMeshingResult> meshLabelImage(const LabelImage& im, const TetM
   for (int pass = 0; pass < 2; ++pass) {
     if (o.cancel && o.cancel->load()) return engine::makeError("meshing cancelled");
     namespace p = CGAL::parameters;
+    const double facetDistance = o.facetDistance > 0 ? o.facetDistance : std::max(0.5 * minSpacing, cellSize / 5);
     const Criteria criteria(p::facet_angle = o.facetAngle, p::facet_size = o.facetSize > 0 ? o.facetSize : cellSize,
-                            p::facet_distance = o.facetDistance > 0 ? o.facetDistance : 0.5 * minSpacing,
+                            p::facet_distance = facetDistance,
                             p::cell_radius_edge_ratio = o.radiusEdgeRatio, p::cell_size = cellSize);
     const C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria);
     result.mesh = extract(c3t3, im, c);

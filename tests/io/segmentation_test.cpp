@@ -94,7 +94,7 @@ TEST(SegmentPhantom, CenterlineWithinThreeTenthsOfAMillimetreMean) {
   EXPECT_LT(cover, 0.3);
   EXPECT_LT(coverWorst, 1.0);
   // Ordered from the entry (the middle of the x = 0 face) to the end.
-  EXPECT_LT(dist(line.front(), truth.front()), 0.6);
+  EXPECT_LT(dist(line.front(), truth.front()), 0.1);  // on the foam's surface
   EXPECT_LT(dist(line.back(), truth.back()), 0.6);
   EXPECT_NEAR(f.seg.centerlineLength, f.phantom.truth.threadLength, 2.0);
 }
@@ -180,4 +180,24 @@ TEST(SegmentProgress, ReportsAndCancels) {
   o.progress = nullptr;
   o.cancel = &cancel;
   EXPECT_FALSE(segment(ph.volume, o).ok());
+}
+
+TEST(SegmentPhantom, FinerVoxelsKeepTheAccuracy) {
+  PhantomOptions po;
+  po.voxelSize = 0.25;
+  po.supersampling = 2;
+  const Phantom ph = makePhantom(po);
+  auto r = segment(ph.volume);
+  ASSERT_TRUE(r.ok()) << r.error();
+  ASSERT_EQ(r->markers.size(), 25u);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < 25; ++i) worst = std::max(worst, dist(r->markers[i].centroid, ph.truth.markerCentres[i]));
+  double sum = 0.0;
+  for (const P3& p : r->centerline) sum += distanceToPolyline(p, ph.truth.threadCenterline);
+  const double mean = sum / double(r->centerline.size());
+  std::cout << "[ 0.25 mm voxels (" << ph.volume.voxelCount() << "): markers max " << worst << " mm, centerline mean "
+            << mean << " mm ]\n";
+  EXPECT_LT(worst, 0.2);
+  EXPECT_LT(mean, 0.3);
+  EXPECT_NEAR(r->foam.volume, 72000.0, 0.02 * 72000.0);
 }

@@ -43,7 +43,7 @@ struct TetMeshingOptions {
   int targetTets = 10000;        // 2500 … 50000; sets the cell size unless cellSize > 0
   double cellSize = 0.0;         // mm, bound on the tetrahedra's circumradius (0: from targetTets)
   double facetSize = 0.0;        // mm, bound on the surface facets' circumradius (0: cellSize)
-  double facetDistance = 0.0;    // mm, facet centre to the label boundary (0: half the smallest spacing)
+  double facetDistance = 0.0;    // mm, facet centre to the label boundary (0: cell size / 5, ≥ ½ voxel)
   double facetAngle = 25.0;      // degrees, lower bound on the surface facets' angles
   double radiusEdgeRatio = 2.5;  // upper bound on circumradius / shortest edge (≥ 2 for termination)
   bool retryTowardsTarget = true;  // mesh again once, rescaled, when the count is off by more than 30 %

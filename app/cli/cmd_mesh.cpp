@@ -1,0 +1,176 @@
+// needlesteer-cli mesh PATH --out DIR: segment a CT of the phantom and mesh it into the FE model.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "needlesteer/io/image_import.hpp"
+#include "needlesteer/io/meshing.hpp"
+#include "needlesteer/io/scene_file.hpp"
+#include "needlesteer/io/segmentation.hpp"
+
+namespace needlesteer::cli {
+
+namespace {
+
+int usage(const std::string& message) {
+  std::cerr << "needlesteer-cli: mesh: " << message << "\nTry 'needlesteer-cli help mesh'.\n";
+  return kExitUsage;
+}
+
+int fail(const std::string& message) {
+  std::cerr << "needlesteer-cli: mesh: " << message << '\n';
+  return kExitFailure;
+}
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+nlohmann::json qualityJson(const io::MeshQuality& q) {
+  return {{"nodes", q.nodes},
+          {"tets", q.tets},
+          {"dihedral_deg", {{"min", q.minDihedralDeg}, {"max", q.maxDihedralDeg}}},
+          {"dihedral_histogram_10deg", q.dihedralHistogram},
+          {"radius_edge", {{"min", q.minRadiusEdge}, {"max", q.maxRadiusEdge}, {"mean", q.meanRadiusEdge}}},
+          {"radius_edge_histogram", q.radiusEdgeHistogram},
+          {"volume_m3", {{"min", q.minVolume}, {"max", q.maxVolume}, {"total", q.totalVolume}}}};
+}
+
+}  // namespace
+
+Command meshCommand() {
+  Command c;
+  c.name = "mesh";
+  c.summary = "segment a CT of the phantom and mesh it: tetrahedra (CGAL or box), surface, markers and trajectory";
+  c.usage = "PATH";
+  c.options = {{"out", true, false, "the folder to write mesh.vtu, surface.stl/.vtp and handover.json into", "DIR"},
+               {"target-tets", true, false, "element count to aim at, 2500 … 50000 (default 10000)", "N"},
+               {"box", false, false, "the structured 24×6×3 box mesh of the foam's bounds (2592 elements)"},
+               {"series", true, false, "the series to read when a DICOM folder holds several", "UID"},
+               {"json", false, false, "print one JSON object"}};
+  c.minPositional = 1;
+  c.maxPositional = 1;
+  c.run = [](const ParsedArgs& args) {
+    const auto out = args.value("out");
+    if (!out || out->empty()) return usage("--out DIR is required");
+    io::TetMeshingOptions meshing;
+    if (const auto t = args.value("target-tets")) {
+      std::size_t used = 0;
+      int n = 0;
+      try {
+        n = std::stoi(*t, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != t->size() || n < 2500 || n > 50000) {
+        return usage("--target-tets needs an integer 2500 … 50000, got '" + *t + "'");
+      }
+      meshing.targetTets = n;
+    }
+    const bool box = args.has("box");
+    if (box && args.has("target-tets")) return usage("--box and --target-tets exclude each other");
+    const std::string path = args.positional().front();
+    io::ImportOptions options;
+    options.seriesUid = args.value("series").value_or("");
+    auto t0 = std::chrono::steady_clock::now();
+    auto volume = io::importImage(path, options);
+    if (!volume) return fail(volume.error());
+    const double tImport = since(t0);
+    t0 = std::chrono::steady_clock::now();
+    auto seg = io::segment(*volume);
+    if (!seg) return fail(path + ": " + seg.error());
+    const double tSegment = since(t0);
+    t0 = std::chrono::steady_clock::now();
+    engine::TetMesh mesh;
+    nlohmann::json j;
+    if (box) {
+      auto m = io::boxTetMesh(seg->foam.boundsMin, seg->foam.boundsMax);
+      if (!m) return fail(m.error());
+      mesh = std::move(m).value();
+      j["mesher"] = "box";
+    } else {
+      auto m = io::meshLabelImage(seg->labels, meshing);
+      if (!m) return fail(path + ": " + m.error());
+      mesh = std::move(m->mesh);
+      j["mesher"] = "cgal";
+      j["target_tets"] = meshing.targetTets;
+      j["cell_size_mm"] = m->cellSize;
+      j["passes"] = m->passes;
+    }
+    const double tTets = since(t0);
+    t0 = std::chrono::steady_clock::now();
+    io::SurfaceOptions surfaceOptions;
+    surfaceOptions.targetReduction = 0.9;  // a 0.5 mm CT gives ~10⁵ triangles before decimation
+    auto surface = io::extractSurface(seg->labels, surfaceOptions);
+    if (!surface) return fail(path + ": " + surface.error());
+    const double tSurface = since(t0);
+    std::vector<std::array<double, 3>> markers;
+    for (const auto& m : seg->markers) markers.push_back(m.centroid);
+    const io::MeshHandOver h = io::bindToMesh(mesh, markers, seg->centerline);
+
+    std::error_code ec;
+    std::filesystem::create_directories(*out, ec);
+    if (ec) return fail("cannot create '" + *out + "': " + ec.message());
+    const std::filesystem::path dir(*out);
+    const std::string vtu = (dir / "mesh.vtu").string(), stl = (dir / "surface.stl").string(),
+                      vtp = (dir / "surface.vtp").string(), hand = (dir / "handover.json").string();
+    if (auto st = io::writeVtuTetMesh(mesh, vtu); !st) return fail(st.error());
+    if (auto st = io::writeSurfaceStl(*surface, stl); !st) return fail(st.error());
+    if (auto st = io::writeSurfaceVtp(*surface, vtp); !st) return fail(st.error());
+    {
+      nlohmann::json hj;
+      hj["units"] = "m";
+      hj["markers"] = nlohmann::json::array();
+      for (const auto& sp : h.markers) {
+        hj["markers"].push_back({{"triangle", sp.triangle},
+                                 {"nodes", sp.nodes},
+                                 {"weights", sp.weights},
+                                 {"point", {sp.point[0], sp.point[1], sp.point[2]}},
+                                 {"distance", sp.distance}});
+      }
+      hj["trajectory"] = nlohmann::json::array();
+      for (const auto& e : h.trajectory) {
+        hj["trajectory"].push_back({{"tet", e.tet}, {"nodes", e.nodes}, {"weights", e.weights}});
+      }
+      std::ofstream f(hand);
+      f << hj.dump(1) << '\n';
+      if (!f) return fail("cannot write '" + hand + "'");
+    }
+    const io::MeshQuality q = io::meshQuality(mesh);
+    std::map<std::string, int> regions;
+    for (int t = 0; t < mesh.tetCount(); ++t) ++regions[std::to_string(mesh.region(t))];
+    j["nodes"] = mesh.nodeCount();
+    j["tets"] = mesh.tetCount();
+    j["regions"] = regions;
+    j["quality"] = qualityJson(q);
+    j["surface"] = {{"points", surface->points.size()}, {"triangles", surface->triangles.size()}};
+    j["markers_bound"] = h.markers.size();
+    j["trajectory_embedded"] = h.trajectory.size();
+    j["trajectory_outside"] = h.trajectoryOutside;
+    j["files"] = {{"mesh", vtu}, {"surface_stl", stl}, {"surface_vtp", vtp}, {"handover", hand}};
+    j["timings_s"] = {{"import", tImport}, {"segment", tSegment}, {"tetrahedra", tTets}, {"surface", tSurface}};
+    if (args.has("json")) {
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::cout << "Meshed " << path << " (" << j["mesher"].get<std::string>() << "):\n"
+                << "  tetrahedra   " << mesh.tetCount() << " on " << mesh.nodeCount() << " nodes, "
+                << q.totalVolume * 1e9 << " mm³\n"
+                << "  dihedral     " << q.minDihedralDeg << " … " << q.maxDihedralDeg << "°\n"
+                << "  radius-edge  " << q.minRadiusEdge << " … " << q.maxRadiusEdge << " (mean " << q.meanRadiusEdge
+                << ")\n"
+                << "  surface      " << surface->triangles.size() << " triangles\n"
+                << "  markers      " << h.markers.size() << " bound to the surface\n"
+                << "  trajectory   " << h.trajectory.size() << " points embedded, " << h.trajectoryOutside
+                << " outside\n"
+                << "  files        " << vtu << ", " << stl << ", " << vtp << ", " << hand << '\n';
+    }
+    return kExitOk;
+  };
+  return c;
+}
+
+}  // namespace needlesteer::cli
