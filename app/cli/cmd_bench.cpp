@@ -4,6 +4,7 @@
 
 #include "command.hpp"
 #include "needlesteer/engine/forward_benchmark.hpp"
+#include "needlesteer/io/scenario_file.hpp"
 
 namespace needlesteer::cli {
 
@@ -41,6 +42,66 @@ void printTable(const engine::ForwardBenchmarkResult& r) {
               1000.0 / r.total.median);
 }
 
+// bench --scenario: the closed loop on one scenario, once per Jacobian space, side by side.
+int runScenarioBench(const ParsedArgs& args) {
+  int commands = 150;
+  const std::string text = args.value("commands").value_or("150");
+  try {
+    std::size_t used = 0;
+    commands = std::stoi(text, &used);
+    if (used != text.size()) commands = 0;
+  } catch (const std::exception&) {
+    commands = 0;
+  }
+  if (commands < 1) {
+    std::cerr << "needlesteer-cli bench: --commands must be a positive integer, got '" << text << "'\n";
+    return kExitUsage;
+  }
+  auto scenario = io::loadScenario(*args.value("scenario"));
+  if (!scenario) {
+    std::cerr << "needlesteer-cli bench: " << scenario.error() << '\n';
+    return kExitFailure;
+  }
+  scenario->maxCommands = commands;
+  auto constraint = engine::runClosedLoop(*scenario, engine::JacobianSpace::constraint);
+  if (!constraint) {
+    std::cerr << "needlesteer-cli bench: constraint space: " << constraint.error() << '\n';
+    return kExitFailure;
+  }
+  auto motion = engine::runClosedLoop(*scenario, engine::JacobianSpace::motion);
+  if (!motion) {
+    std::cerr << "needlesteer-cli bench: motion space: " << motion.error() << '\n';
+    return kExitFailure;
+  }
+  const auto& r = *constraint;
+  const double speedup = motion->commandsPerSecond > 0 ? r.commandsPerSecond / motion->commandsPerSecond : 0.0;
+  if (args.has("json")) {
+    const nlohmann::json out = {
+        {"scenario", scenario->name},
+        {"commands", r.commands},
+        {"status", r.status},
+        {"commands_per_second", r.commandsPerSecond},
+        {"phase_ms", {{"fm", r.fm}, {"cd", r.cd}, {"cc", r.cc}, {"sc", r.sc}, {"total", r.total}}},
+        {"motion_space_commands", motion->commands},
+        {"motion_space_commands_per_second", motion->commandsPerSecond},
+        {"motion_space_phase_ms",
+         {{"fm", motion->fm}, {"cd", motion->cd}, {"cc", motion->cc}, {"sc", motion->sc}, {"total", motion->total}}},
+        {"constraint_space_speedup", speedup}};
+    std::cout << out.dump(2) << '\n';
+  } else {
+    std::printf("closed loop, scenario %s, up to %d commands\n", scenario->name.c_str(), commands);
+    std::printf("  constraint space: %d commands (%s), %.0f commands/s, median ms: FM %.3f CD %.3f CC %.3f SC %.3f "
+                "total %.3f\n",
+                r.commands, r.status.c_str(), r.commandsPerSecond, r.fm, r.cd, r.cc, r.sc, r.total);
+    std::printf("  motion space:     %d commands (%s), %.0f commands/s, median ms: FM %.3f CD %.3f CC %.3f SC %.3f "
+                "total %.3f\n",
+                motion->commands, motion->status.c_str(), motion->commandsPerSecond, motion->fm, motion->cd, motion->cc,
+                motion->sc, motion->total);
+    std::printf("  constraint-space speedup: %.2f\n", speedup);
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 Command benchCommand() {
@@ -49,8 +110,23 @@ Command benchCommand() {
   c.summary = "time the forward step on the paper's scene, per phase (FM, CD, CC, SC as the paper's Fig. 14)";
   c.options = {{"mode", true, false, "tissue solver: exact, warped, pcg or both (exact and warped; default)", "MODE"},
                {"steps", true, false, "timed steps after the 80 mm insertion (default 200)", "N"},
+               {"scenario", true, false,
+                "instead: the closed loop on 'paper' or a scenario file, constraint- against motion-space Jacobian",
+                "NAME|FILE"},
+               {"commands", true, false, "with --scenario: commands per run (default 150)", "N"},
                {"json", false, false, "print one JSON object"}};
   c.run = [](const ParsedArgs& args) {
+    if (args.has("scenario")) {
+      if (args.has("mode") || args.has("steps")) {
+        std::cerr << "needlesteer-cli bench: --scenario does not take --mode or --steps (use --commands)\n";
+        return kExitUsage;
+      }
+      return runScenarioBench(args);
+    }
+    if (args.has("commands")) {
+      std::cerr << "needlesteer-cli bench: --commands needs --scenario\n";
+      return kExitUsage;
+    }
     const std::string mode = args.value("mode").value_or("both");
     if (mode != "exact" && mode != "warped" && mode != "pcg" && mode != "both") {
       std::cerr << "needlesteer-cli bench: --mode must be exact, warped, pcg or both, not '" << mode << "'\n";

@@ -36,5 +36,6 @@ Command segmentCommand();
 Command meshCommand();
 Command benchCommand();
 Command insertCommand();
+Command sweepCommand();
 
 }  // namespace needlesteer::cli

@@ -5,7 +5,7 @@ namespace needlesteer::cli {
 std::vector<Command> allCommands() {
   return {versionCommand(), demoCommand(),    solveCommand(), importCommand(),
           phantomCommand(), segmentCommand(), meshCommand(),
-          benchCommand(),   insertCommand()};
+          benchCommand(),   insertCommand(),  sweepCommand()};
 }
 
 }  // namespace needlesteer::cli

@@ -151,3 +151,37 @@ foreach(_case "no_out|mesh;x.nrrd" "bad_target|mesh;x.nrrd;--out;${CMAKE_CURRENT
     COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   set_tests_properties(cli.mesh.exit2.${_name} PROPERTIES LABELS unit)
 endforeach()
+# sweep and bench --scenario (issue 4): the sensitivity study in parallel, and the closed-loop benchmark.
+add_test(NAME cli.sweep.mu_n
+  COMMAND ${_cli} sweep --scenario paper --param mu_n --values 0.1,1.0 --max-commands 80
+          --out ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep --json)
+set_tests_properties(cli.sweep.mu_n PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
+  "\"param\": \"mu_n\".*\"runs\": \\[.*\"value\": \"0\\.1\",[^}]*\"status\": \"[a-z]+\",[^}]*\"mean_error_mm\": [0-9.e+-]+,[^}]*\"max_error_mm\"[^}]*\"shaft_mean_error_mm\"[^}]*\"shaft_max_error_mm\"[^}]*\"final_depth_mm\"[^}]*\"commands\": [1-9][0-9]*,[^}]*\"commands_per_second\".*\"value\": \"1\\.0\",[^}]*\"status\": \"stuck\"")
+add_test(NAME cli.sweep.human
+  COMMAND ${_cli} sweep --param d_n --values 0.005 --max-commands 20 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_human)
+set_tests_properties(cli.sweep.human PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
+  "controller d_n \\(1 runs.*value +status +mean\\(mm\\).*0\\.005 +[a-z]+ +[0-9.]+")
+foreach(_case "bad_param|sweep;--param;mu_x;--values;1;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_bad|controller.mu_x"
+              "bad_value|sweep;--param;mu_n;--values;0.1,abc;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_bad|'abc'"
+              "no_values|sweep;--param;mu_n;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_bad|--values"
+              "bad_max|sweep;--param;mu_n;--values;0.1;--max-commands;0;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_bad|--max-commands")
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _name)
+  list(GET _parts -1 _expect)
+  list(SUBLIST _parts 1 -1 _args)
+  list(POP_BACK _args)
+  add_test(NAME cli.sweep.exit2.${_name}
+    COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(cli.sweep.exit2.${_name} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${_expect}")
+endforeach()
+add_test(NAME cli.sweep.exit1.bad_file
+  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+          "-DARGS=sweep;--scenario;${_scenarios}/bad_key.json;--param;mu_n;--values;0.1;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_bad"
+          -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(cli.sweep.exit1.bad_file PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "bad_key.json")
+add_test(NAME cli.bench.scenario COMMAND ${_cli} bench --scenario paper --commands 40 --json)
+set_tests_properties(cli.bench.scenario PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
+  "\"commands_per_second\": [0-9.e+]+,.*\"constraint_space_speedup\": [0-9.e+]+,.*\"motion_space_commands_per_second\": [0-9.e+]+,.*\"phase_ms\": {[^}]*\"cc\"[^}]*\"cd\"[^}]*\"fm\"[^}]*\"sc\"[^}]*\"total\"")
+add_test(NAME cli.bench.exit2.commands_without_scenario
+  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=bench;--commands;10" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(cli.bench.exit2.commands_without_scenario PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--scenario")
