@@ -87,6 +87,17 @@ void Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
 }
 
 Result<StepReport> Scene::step() {
+  auto report = attemptStep();
+  if (report || tissue_->mode() == TissueSolverMode::exact) return report;
+  // A fast (approximate) tissue step failed: the state is rolled back; redo this one step exactly.
+  tissue_->useExactForNextStep();
+  auto retried = attemptStep();
+  if (!retried) return makeError(report.error() + "; the exact retry failed too: " + retried.error());
+  retried->exactFallback = true;
+  return retried;
+}
+
+Result<StepReport> Scene::attemptStep() {
   const SceneState before = saveState();
   auto fail = [&](const std::string& why) -> Result<StepReport> {
     (void)restoreState(before);

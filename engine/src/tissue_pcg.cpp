@@ -10,7 +10,7 @@ Status TissueSystem::factoriseRest() {
   // A₀ at rest: the stored rotations are replaced by the identity for the assembly only.
   const std::vector<Mat3> current = field_.rotations();
   if (Status st = field_.setRotations(std::vector<Mat3>(current.size(), Mat3::Identity())); !st) return st;
-  Status st = assembleAndFactorise();
+  Status st = assembleAndFactorise(restChol_);
   (void)field_.setRotations(current);
   if (!st) return st;
   restSlot_.clear();
@@ -27,7 +27,7 @@ Status TissueSystem::assembleCurrent() {
 void TissueSystem::precondition(const Eigen::MatrixXd& r, Eigen::MatrixXd& z) const {
   Eigen::MatrixXd rest(r.rows(), r.cols());
   for (Eigen::Index c = 0; c < r.cols(); ++c) rest.col(c) = rotateToRest(r.col(c));
-  chol_.solve(rest, z);
+  restChol_.solve(rest, z);
   for (Eigen::Index c = 0; c < z.cols(); ++c) {
     Eigen::VectorXd v = z.col(c);
     rotateFromRest(v);

@@ -62,13 +62,11 @@ Status TissueSystem::assembleSystem(Eigen::SparseMatrix<double>& a) const {
   return {};
 }
 
-Status TissueSystem::assembleAndFactorise() {
+Status TissueSystem::assembleAndFactorise(SparseCholesky& chol) {
   if (Status st = assembleSystem(a_); !st) return st;
-  if (!analysed_) {
-    if (Status st = chol_.analyze(a_); !st) return st;
-    analysed_ = true;
-  }
-  if (Status st = chol_.factorize(a_); !st) return makeError("tissue: " + st.error());
+  if (chol.size() != a_.rows())
+    if (Status st = chol.analyze(a_); !st) return st;
+  if (Status st = chol.factorize(a_); !st) return makeError("tissue: " + st.error());
   return {};
 }
 
@@ -89,11 +87,14 @@ void TissueSystem::updateNodalRotations() {
 }
 
 Status TissueSystem::freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree) {
-  if (mode_ != TissueSolverMode::exact && !restFactorised_)
+  // The mode of this step: the configured one, or exact once after a failed fast step (see Scene::step).
+  activeMode_ = exactOnce_ ? TissueSolverMode::exact : mode_;
+  exactOnce_ = false;
+  if (activeMode_ != TissueSolverMode::exact && !restFactorised_)
     if (Status st = factoriseRest(); !st) return st;
   field_.updateRotations(x_);
-  if (mode_ == TissueSolverMode::exact) {
-    if (Status st = assembleAndFactorise(); !st) return st;
+  if (activeMode_ == TissueSolverMode::exact) {
+    if (Status st = assembleAndFactorise(chol_); !st) return st;
   } else {
     updateNodalRotations();
   }
@@ -102,15 +103,15 @@ Status TissueSystem::freeMotion(const Eigen::VectorXd& externalForce, Eigen::Vec
   for (int node = 0; node < nodeCount(); ++node)
     if (fixed_[static_cast<size_t>(node)]) b.segment<3>(3 * node).setZero();
   Eigen::MatrixXd x;
-  if (mode_ == TissueSolverMode::exact) {
+  if (activeMode_ == TissueSolverMode::exact) {
     chol_.solve(b, x);
     xFree = x.col(0);
-  } else if (mode_ == TissueSolverMode::pcg) {
+  } else if (activeMode_ == TissueSolverMode::pcg) {
     if (Status st = assembleCurrent(); !st) return st;
     if (Status st = solvePcg(b, x); !st) return st;
     xFree = x.col(0);
   } else {
-    chol_.solve(rotateToRest(b), x);
+    restChol_.solve(rotateToRest(b), x);
     xFree = x.col(0);
     rotateFromRest(xFree);
   }
@@ -141,7 +142,7 @@ void TissueSystem::ensureRestColumns(const std::vector<int>& nodes) {
   for (size_t k = 0; k < missing.size(); ++k)
     if (!fixed_[static_cast<size_t>(missing[k])])
       for (int c = 0; c < 3; ++c) e(3 * missing[k] + c, 3 * Eigen::Index(k) + c) = 1.0;
-  chol_.solve(e, x);
+  restChol_.solve(e, x);
   for (size_t k = 0; k < missing.size(); ++k) {
     restColumns_.middleCols<3>(3 * slots_) = x.middleCols<3>(3 * Eigen::Index(k));
     restSlot_[missing[k]] = slots_++;
@@ -149,12 +150,12 @@ void TissueSystem::ensureRestColumns(const std::vector<int>& nodes) {
 }
 
 Status TissueSystem::compliance(const RowMatrix& hv, Eigen::MatrixXd& wv) {
-  if (mode_ != TissueSolverMode::warped) {
+  if (activeMode_ != TissueSolverMode::warped) {
     // A fixed node has no compliance: a constraint touching it must not see the identity on its rows.
     Eigen::MatrixXd h = Eigen::MatrixXd(hv.transpose());
     for (int node = 0; node < nodeCount(); ++node)
       if (fixed_[static_cast<size_t>(node)]) h.middleRows<3>(3 * node).setZero();
-    if (mode_ == TissueSolverMode::pcg) {
+    if (activeMode_ == TissueSolverMode::pcg) {
       if (Status st = solvePcg(h, pcgResponse_); !st) return st;
       wv = h.transpose() * pcgResponse_;
       wv = (0.5 * (wv + wv.transpose())).eval();
@@ -197,13 +198,13 @@ Status TissueSystem::compliance(const RowMatrix& hv, Eigen::MatrixXd& wv) {
 }
 
 void TissueSystem::response(const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) const {
-  if (mode_ == TissueSolverMode::exact) {
+  if (activeMode_ == TissueSolverMode::exact) {
     Eigen::MatrixXd y = half_ * lambda, x;
     chol_.solveHalfBack(y, x);
     dx = x.col(0);
     return;
   }
-  if (mode_ == TissueSolverMode::pcg) {
+  if (activeMode_ == TissueSolverMode::pcg) {
     dx = pcgResponse_ * lambda;
     return;
   }

@@ -54,6 +54,7 @@ struct StepReport {
   bool punctured = false;
   int couplingPoints = 0;
   double contactForce = 0;
+  bool exactFallback = false;  // the fast tissue step failed and this step was redone exactly
 };
 
 struct SceneState {
@@ -80,7 +81,8 @@ class Scene {
   void setTissueLoads(Eigen::VectorXd f) { tissueLoad_ = std::move(f); }
   void setNeedleLoads(Eigen::VectorXd f) { needleLoad_ = std::move(f); }
 
-  // One whole step: the five phases, with roll-back to the state before it on any failure.
+  // One whole step: the five phases, with roll-back to the state before it on any failure. With a fast
+  // tissue solver (warped, pcg), a failed step is redone once with the exact one before failing.
   Result<StepReport> step();
 
   // The phases (§III-D), in order.
@@ -106,6 +108,7 @@ class Scene {
 
  private:
   Scene() = default;
+  Result<StepReport> attemptStep();
 
   std::unique_ptr<TissueSystem> tissue_;
   std::unique_ptr<NeedleSystem> needle_;

@@ -42,6 +42,9 @@ class TissueSystem {
   void setRegularisation(const std::vector<int>& nodes, double kv);
   void setMode(TissueSolverMode mode);
   TissueSolverMode mode() const { return mode_; }
+  // Runs the next step with the exact solver whatever the mode (the fallback after a failed fast step);
+  // the rest factorisation and the cached columns of the fast modes are kept.
+  void useExactForNextStep() { exactOnce_ = true; }
 
   // Free motion (eq. 17 with λ = 0): rotations, then x_free = A_v⁻¹ (f_e + f_ext).
   Status freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree);
@@ -51,7 +54,7 @@ class TissueSystem {
   void response(const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) const;
   // x ← x + dx (fixed nodes never move).
   void applyIncrement(const Eigen::VectorXd& dx);
-  long factorNonZeros() const { return chol_.factorNonZeros(); }
+  long factorNonZeros() const { return (mode_ == TissueSolverMode::exact ? chol_ : restChol_).factorNonZeros(); }
   // pcg mode: relative residual to reach, and the iterations the last solve took.
   void setPcgTolerance(double tol) { pcgTolerance_ = tol; }
   int lastPcgIterations() const { return pcgIterations_; }
@@ -61,7 +64,7 @@ class TissueSystem {
   // A = M_v + R K Rᵀ with the Dirichlet rows and columns set to the identity, into a matrix of the
   // stiffness pattern.
   Status assembleSystem(Eigen::SparseMatrix<double>& a) const;
-  Status assembleAndFactorise();
+  Status assembleAndFactorise(SparseCholesky& chol);
   void updateNodalRotations();
   void ensureRestColumns(const std::vector<int>& nodes);
   Status factoriseRest();
@@ -78,9 +81,11 @@ class TissueSystem {
   Eigen::SparseMatrix<double> a_;
   std::vector<int> diagonalIndex_;   // index in a_.valuePtr() of each diagonal entry
   std::vector<int> fixedEntries_;    // off-diagonal entries on a fixed row or column
-  SparseCholesky chol_;
-  bool analysed_ = false;
+  SparseCholesky chol_;      // exact mode: the current tangent
+  SparseCholesky restChol_;  // warped and pcg modes: A₀ at rest
   TissueSolverMode mode_ = TissueSolverMode::exact;
+  TissueSolverMode activeMode_ = TissueSolverMode::exact;  // the mode of the current step
+  bool exactOnce_ = false;
   bool restFactorised_ = false;
 
   // Exact mode: Y = L⁻¹ P H_vᵀ of the last compliance().
