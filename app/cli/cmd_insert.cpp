@@ -12,11 +12,6 @@ namespace needlesteer::cli {
 
 namespace {
 
-int usageError(const std::string& message) {
-  std::cerr << "needlesteer-cli: insert: " << message << '\n';
-  return kExitUsage;
-}
-
 nlohmann::json metrics(const engine::ClosedLoopReport& r, const engine::Scenario& s) {
   return {{"scenario", s.name},
           {"mean_error_mm", r.meanError * 1e3},
@@ -79,15 +74,15 @@ Command insertCommand() {
     for (const char* side : {"plant", "controller"}) {
       for (const auto& kv : args.values(side)) {
         const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) return usageError("--" + std::string(side) + " needs KEY=VALUE, got '" + kv + "'");
+        if (eq == std::string::npos || eq == 0) return usageError("insert", "--" + std::string(side) + " needs KEY=VALUE, got '" + kv + "'");
         const std::string key = std::string(side) + "." + kv.substr(0, eq);
-        if (auto st = engine::applyOverride(*scenario, key, kv.substr(eq + 1)); !st) return usageError(st.error());
+        if (auto st = engine::applyOverride(*scenario, key, kv.substr(eq + 1)); !st) return usageError("insert", st.error());
       }
     }
     engine::JacobianSpace space = engine::JacobianSpace::constraint;
     const std::string j = args.value("jacobian").value_or("constraint");
     if (j == "motion") space = engine::JacobianSpace::motion;
-    else if (j != "constraint") return usageError("--jacobian must be constraint or motion, got '" + j + "'");
+    else if (j != "constraint") return usageError("insert", "--jacobian must be constraint or motion, got '" + j + "'");
     const auto out = args.value("out");
     auto r = engine::runClosedLoop(*scenario, space);
     if (!r) {

@@ -16,16 +16,6 @@ namespace needlesteer::cli {
 
 namespace {
 
-int usage(const std::string& message) {
-  std::cerr << "needlesteer-cli: mesh: " << message << "\nTry 'needlesteer-cli help mesh'.\n";
-  return kExitUsage;
-}
-
-int fail(const std::string& message) {
-  std::cerr << "needlesteer-cli: mesh: " << message << '\n';
-  return kExitFailure;
-}
-
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -56,7 +46,7 @@ Command meshCommand() {
   c.maxPositional = 1;
   c.run = [](const ParsedArgs& args) {
     const auto out = args.value("out");
-    if (!out || out->empty()) return usage("--out DIR is required");
+    if (!out || out->empty()) return usageError("mesh", "--out DIR is required");
     io::TetMeshingOptions meshing;
     if (const auto t = args.value("target-tets")) {
       std::size_t used = 0;
@@ -67,34 +57,34 @@ Command meshCommand() {
         used = 0;
       }
       if (used == 0 || used != t->size() || n < 2500 || n > 50000) {
-        return usage("--target-tets needs an integer 2500 … 50000, got '" + *t + "'");
+        return usageError("mesh", "--target-tets needs an integer 2500 … 50000, got '" + *t + "'");
       }
       meshing.targetTets = n;
     }
     const bool box = args.has("box");
-    if (box && args.has("target-tets")) return usage("--box and --target-tets exclude each other");
+    if (box && args.has("target-tets")) return usageError("mesh", "--box and --target-tets exclude each other");
     const std::string path = args.positional().front();
     io::ImportOptions options;
     options.seriesUid = args.value("series").value_or("");
     auto t0 = std::chrono::steady_clock::now();
     auto volume = io::importImage(path, options);
-    if (!volume) return fail(volume.error());
+    if (!volume) return commandFailure("mesh", volume.error());
     const double tImport = since(t0);
     t0 = std::chrono::steady_clock::now();
     auto seg = io::segment(*volume);
-    if (!seg) return fail(path + ": " + seg.error());
+    if (!seg) return commandFailure("mesh", path + ": " + seg.error());
     const double tSegment = since(t0);
     t0 = std::chrono::steady_clock::now();
     engine::TetMesh mesh;
     nlohmann::json j;
     if (box) {
       auto m = io::boxTetMesh(seg->foam.boundsMin, seg->foam.boundsMax);
-      if (!m) return fail(m.error());
+      if (!m) return commandFailure("mesh", m.error());
       mesh = std::move(m).value();
       j["mesher"] = "box";
     } else {
       auto m = io::meshLabelImage(seg->labels, meshing);
-      if (!m) return fail(path + ": " + m.error());
+      if (!m) return commandFailure("mesh", path + ": " + m.error());
       mesh = std::move(m->mesh);
       j["mesher"] = "cgal";
       j["target_tets"] = meshing.targetTets;
@@ -106,7 +96,7 @@ Command meshCommand() {
     io::SurfaceOptions surfaceOptions;
     surfaceOptions.targetReduction = 0.9;  // a 0.5 mm CT gives ~10⁵ triangles before decimation
     auto surface = io::extractSurface(seg->labels, surfaceOptions);
-    if (!surface) return fail(path + ": " + surface.error());
+    if (!surface) return commandFailure("mesh", path + ": " + surface.error());
     const double tSurface = since(t0);
     std::vector<std::array<double, 3>> markers;
     for (const auto& m : seg->markers) markers.push_back(m.centroid);
@@ -114,13 +104,13 @@ Command meshCommand() {
 
     std::error_code ec;
     std::filesystem::create_directories(*out, ec);
-    if (ec) return fail("cannot create '" + *out + "': " + ec.message());
+    if (ec) return commandFailure("mesh", "cannot create '" + *out + "': " + ec.message());
     const std::filesystem::path dir(*out);
     const std::string vtu = (dir / "mesh.vtu").string(), stl = (dir / "surface.stl").string(),
                       vtp = (dir / "surface.vtp").string(), hand = (dir / "handover.json").string();
-    if (auto st = io::writeVtuTetMesh(mesh, vtu); !st) return fail(st.error());
-    if (auto st = io::writeSurfaceStl(*surface, stl); !st) return fail(st.error());
-    if (auto st = io::writeSurfaceVtp(*surface, vtp); !st) return fail(st.error());
+    if (auto st = io::writeVtuTetMesh(mesh, vtu); !st) return commandFailure("mesh", st.error());
+    if (auto st = io::writeSurfaceStl(*surface, stl); !st) return commandFailure("mesh", st.error());
+    if (auto st = io::writeSurfaceVtp(*surface, vtp); !st) return commandFailure("mesh", st.error());
     {
       nlohmann::json hj;
       hj["units"] = "m";
@@ -138,7 +128,7 @@ Command meshCommand() {
       }
       std::ofstream f(hand);
       f << hj.dump(1) << '\n';
-      if (!f) return fail("cannot write '" + hand + "'");
+      if (!f) return commandFailure("mesh", "cannot write '" + hand + "'");
     }
     const io::MeshQuality q = io::meshQuality(mesh);
     std::map<std::string, int> regions;

@@ -9,11 +9,6 @@ namespace needlesteer::cli {
 
 namespace {
 
-int usage(const std::string& message) {
-  std::cerr << "needlesteer-cli: phantom: " << message << "\nTry 'needlesteer-cli help phantom'.\n";
-  return kExitUsage;
-}
-
 }  // namespace
 
 Command phantomCommand() {
@@ -27,7 +22,7 @@ Command phantomCommand() {
                {"json", false, false, "print one JSON object"}};
   c.run = [](const ParsedArgs& args) {
     const auto out = args.value("out");
-    if (!out || out->empty()) return usage("--out DIR is required");
+    if (!out || out->empty()) return usageError("phantom", "--out DIR is required");
     io::PhantomFormat format = io::PhantomFormat::Both;
     const std::string f = args.value("format").value_or("both");
     if (f == "dicom") {
@@ -35,7 +30,7 @@ Command phantomCommand() {
     } else if (f == "nrrd") {
       format = io::PhantomFormat::Nrrd;
     } else if (f != "both") {
-      return usage("--format must be dicom, nrrd or both, got '" + f + "'");
+      return usageError("phantom", "--format must be dicom, nrrd or both, got '" + f + "'");
     }
     io::PhantomOptions options;
     if (const auto s = args.value("seed")) {
@@ -47,7 +42,7 @@ Command phantomCommand() {
         used = 0;
       }
       if (used == 0 || used != s->size() || s->front() == '-') {
-        return usage("--seed needs a non-negative integer, got '" + *s + "'");
+        return usageError("phantom", "--seed needs a non-negative integer, got '" + *s + "'");
       }
       options.seed = seed;
     }

@@ -12,16 +12,6 @@ namespace needlesteer::cli {
 
 namespace {
 
-int usage(const std::string& message) {
-  std::cerr << "needlesteer-cli: segment: " << message << "\nTry 'needlesteer-cli help segment'.\n";
-  return kExitUsage;
-}
-
-int fail(const std::string& message) {
-  std::cerr << "needlesteer-cli: segment: " << message << '\n';
-  return kExitFailure;
-}
-
 nlohmann::json geometryJson(const io::Segmentation& s, const std::string& source) {
   nlohmann::json j;
   j["source"] = source;
@@ -66,25 +56,25 @@ Command segmentCommand() {
   c.maxPositional = 1;
   c.run = [](const ParsedArgs& args) {
     const auto out = args.value("out");
-    if (!out || out->empty()) return usage("--out DIR is required");
+    if (!out || out->empty()) return usageError("segment", "--out DIR is required");
     const std::string path = args.positional().front();
     io::ImportOptions options;
     options.seriesUid = args.value("series").value_or("");
     auto volume = io::importImage(path, options);
-    if (!volume) return fail(volume.error());
+    if (!volume) return commandFailure("segment", volume.error());
     auto seg = io::segment(*volume);
-    if (!seg) return fail(path + ": " + seg.error());
+    if (!seg) return commandFailure("segment", path + ": " + seg.error());
     std::error_code ec;
     std::filesystem::create_directories(*out, ec);
-    if (ec) return fail("cannot create '" + *out + "': " + ec.message());
+    if (ec) return commandFailure("segment", "cannot create '" + *out + "': " + ec.message());
     const std::string labelsPath = (std::filesystem::path(*out) / "labels.nrrd").string();
-    if (auto st = io::writeVolume(io::labelsAsVolume(seg->labels), labelsPath); !st) return fail(st.error());
+    if (auto st = io::writeVolume(io::labelsAsVolume(seg->labels), labelsPath); !st) return commandFailure("segment", st.error());
     const std::string geometryPath = (std::filesystem::path(*out) / "geometry.json").string();
     nlohmann::json geometry = geometryJson(*seg, path);
     {
       std::ofstream f(geometryPath);
       f << geometry.dump(2) << '\n';
-      if (!f) return fail("cannot write '" + geometryPath + "'");
+      if (!f) return commandFailure("segment", "cannot write '" + geometryPath + "'");
     }
     if (args.has("json")) {
       nlohmann::json j;

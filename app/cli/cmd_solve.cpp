@@ -57,11 +57,6 @@ PhaseStats stats(std::vector<double> v) {
   return {median, v.back()};
 }
 
-int failure(const std::string& message) {
-  std::cerr << "needlesteer-cli: solve: " << message << '\n';
-  return kExitFailure;
-}
-
 std::string format(const char* fmt, double a) {
   char buf[64];
   std::snprintf(buf, sizeof buf, fmt, a);
@@ -71,7 +66,7 @@ std::string format(const char* fmt, double a) {
 int runSolve(const ParsedArgs& args) {
   const std::string path = args.positional().front();
   auto file = nio::loadSceneFile(path);
-  if (!file) return failure(file.error());
+  if (!file) return commandFailure("solve", file.error());
   int steps = file->steps;
   if (auto s = args.value("steps")) {
     const bool digits = !s->empty() && s->size() <= 9 && std::all_of(s->begin(), s->end(), [](char c) {
@@ -85,7 +80,7 @@ int runSolve(const ParsedArgs& args) {
     steps = std::stoi(*s);
   }
   auto scene = nio::createScene(*file);
-  if (!scene) return failure(scene.error());
+  if (!scene) return commandFailure("solve", scene.error());
 
   const char* phaseNames[] = {"fm", "cd", "cc", "sc", "total"};
   std::vector<double> times[5];
@@ -93,7 +88,7 @@ int runSolve(const ParsedArgs& args) {
   for (int k = 1; k <= steps; ++k) {
     scene->setRobotPose(file->robotPoseAt(k));
     auto r = scene->step();
-    if (!r) return failure(path + ": step " + std::to_string(k) + " of " + std::to_string(steps) + ": " + r.error());
+    if (!r) return commandFailure("solve", path + ": step " + std::to_string(k) + " of " + std::to_string(steps) + ": " + r.error());
     last = *r;
     const ne::PhaseTimes& t = r->times;
     const double values[5] = {t.freeMotion, t.constraintDefinition, t.compliance, t.constraintSolve, t.total()};

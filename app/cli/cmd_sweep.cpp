@@ -17,11 +17,6 @@ namespace needlesteer::cli {
 
 namespace {
 
-int usageError(const std::string& message) {
-  std::cerr << "needlesteer-cli: sweep: " << message << '\n';
-  return kExitUsage;
-}
-
 std::vector<std::string> splitValues(const std::string& list) {
   std::vector<std::string> out;
   std::stringstream ss(list);
@@ -52,11 +47,11 @@ Command sweepCommand() {
                {"json", false, false, "print one JSON object instead of the table"}};
   c.run = [](const ParsedArgs& args) {
     const auto param = args.value("param");
-    if (!param || param->empty()) return usageError("--param NAME is required");
+    if (!param || param->empty()) return usageError("sweep", "--param NAME is required");
     const auto valueList = args.value("values");
-    if (!valueList || valueList->empty()) return usageError("--values V1,V2,... is required");
+    if (!valueList || valueList->empty()) return usageError("sweep", "--values V1,V2,... is required");
     const auto out = args.value("out");
-    if (!out || out->empty()) return usageError("--out DIR is required");
+    if (!out || out->empty()) return usageError("sweep", "--out DIR is required");
     int maxCommands = 0;
     if (const auto m = args.value("max-commands")) {
       try {
@@ -66,7 +61,7 @@ Command sweepCommand() {
       } catch (const std::exception&) {
         maxCommands = 0;
       }
-      if (maxCommands < 1) return usageError("--max-commands must be a positive integer, got '" + *m + "'");
+      if (maxCommands < 1) return usageError("sweep", "--max-commands must be a positive integer, got '" + *m + "'");
     }
     const std::string name = args.value("scenario").value_or("paper");
     auto base = io::loadScenario(name);
@@ -79,12 +74,12 @@ Command sweepCommand() {
     // Every value is applied before anything runs: a bad name or value fails at once.
     std::vector<engine::Scenario> scenarios;
     for (const auto& v : values) {
-      if (v.empty()) return usageError("--values has an empty value in '" + *valueList + "'");
+      if (v.empty()) return usageError("sweep", "--values has an empty value in '" + *valueList + "'");
       engine::Scenario s = *base;
       if (auto st = engine::applyOverride(s, "controller." + *param, v); !st) {
-        return usageError("--param " + *param + " = '" + v + "': " + st.error());
+        return usageError("sweep", "--param " + *param + " = '" + v + "': " + st.error());
       }
-      if (auto st = engine::validate(s); !st) return usageError("--param " + *param + " = '" + v + "': " + st.error());
+      if (auto st = engine::validate(s); !st) return usageError("sweep", "--param " + *param + " = '" + v + "': " + st.error());
       scenarios.push_back(std::move(s));
     }
     std::error_code ec;

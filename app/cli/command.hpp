@@ -24,6 +24,11 @@ struct Command {
   std::function<int(const ParsedArgs&)> run;
 };
 
+// The messages of a subcommand, on stderr as "needlesteer-cli: NAME: message": a wrong command line
+// (with a pointer to the command's help; returns kExitUsage) or a failure (returns kExitFailure).
+int usageError(const std::string& command, const std::string& message);
+int commandFailure(const std::string& command, const std::string& message);
+
 // Every subcommand, in the order `--help` lists them. Each is defined in its own cmd_*.cpp.
 std::vector<Command> allCommands();
 
