@@ -185,3 +185,7 @@ set_tests_properties(cli.bench.scenario PROPERTIES LABELS unit PASS_REGULAR_EXPR
 add_test(NAME cli.bench.exit2.commands_without_scenario
   COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=bench;--commands;10" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 set_tests_properties(cli.bench.exit2.commands_without_scenario PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--scenario")
+# The headless demo (scripts/demo.sh without a display): the closed loop on the paper scenario reaches its end.
+add_test(NAME cli.demo.json COMMAND ${_cli} demo --json)
+set_tests_properties(cli.demo.json PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
+  PASS_REGULAR_EXPRESSION "\"status\": \"reached\"")
