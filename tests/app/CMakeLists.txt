@@ -1,5 +1,12 @@
 # Command-line behaviour of needlesteer-cli, run as a user would.
 set(_cli $<TARGET_FILE:needlesteer-cli>)
+# A test that runs needlesteer-cli with ARGS (a ;-list) and passes when it exits with CODE and prints
+# a message on stderr (tests/app/expect_exit.cmake); callers add a PASS_REGULAR_EXPRESSION on the message.
+function(needlesteer_cli_exit_test name code args)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${args}" -DEXPECT=${code}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS unit)
+endfunction()
 add_test(NAME cli.version COMMAND ${_cli} --version)
 set_tests_properties(cli.version PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "^needlesteer-cli ${PROJECT_VERSION}\n$")
@@ -13,9 +20,7 @@ foreach(_case "unknown-subcommand:frobnicate" "bad-option:version;--frobnicate" 
   string(REPLACE ":" ";" _parts "${_case}")
   list(GET _parts 0 _name)
   list(SUBLIST _parts 1 -1 _args)
-  add_test(NAME cli.exit2.${_name}
-    COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
-  set_tests_properties(cli.exit2.${_name} PROPERTIES LABELS unit)
+  needlesteer_cli_exit_test(cli.exit2.${_name} 2 "${_args}")
 endforeach()
 # solve: runs a scene file (docs/scene-format.md); bad files exit 1 with the file's message, bad command lines 2.
 set(_scenes ${PROJECT_SOURCE_DIR}/tests/data/scenes)
@@ -25,9 +30,7 @@ set_tests_properties(cli.solve.json PROPERTIES LABELS unit PASS_REGULAR_EXPRESSI
 add_test(NAME cli.solve.human COMMAND ${_cli} solve ${_scenes}/cantilever_needle.json --steps 5)
 set_tests_properties(cli.solve.human PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "5 steps.*Final positions \\[mm\\]:.*needle_tip.*Punctured: no.*robot_base +bilateral.*Timings per step \\[ms\\].*total")
-add_test(NAME cli.solve.bad_scene
-  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=solve;${_scenes}/bad_negative.json" -DEXPECT=1
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+needlesteer_cli_exit_test(cli.solve.bad_scene 1 "solve;${_scenes}/bad_negative.json")
 set_tests_properties(cli.solve.bad_scene PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "exit 1: needlesteer-cli: solve: [^\n]*bad_negative.json: /needle/outer_diameter: must be > 0, got -1")
 foreach(_case "bad-option:solve;${_scenes}/cantilever_needle.json;--frobnicate"
@@ -35,9 +38,7 @@ foreach(_case "bad-option:solve;${_scenes}/cantilever_needle.json;--frobnicate"
   string(REPLACE ":" ";" _parts "${_case}")
   list(GET _parts 0 _name)
   list(SUBLIST _parts 1 -1 _args)
-  add_test(NAME cli.solve.exit2.${_name}
-    COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
-  set_tests_properties(cli.solve.exit2.${_name} PROPERTIES LABELS unit)
+  needlesteer_cli_exit_test(cli.solve.exit2.${_name} 2 "${_args}")
 endforeach()
 # phantom and import (issue 5): the demo phantom read back in both formats, real DICOM files from
 # python3-pydicom, and failures that exit 1 with the file's message or 2 for a wrong command line.
@@ -75,14 +76,11 @@ if(EXISTS ${_pydicom}/CT_small.dcm)
     list(GET _parts -1 _expect)
     list(SUBLIST _parts 1 -1 _args)
     list(POP_BACK _args)
-    add_test(NAME cli.import.exit1.${_name}
-      COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+    needlesteer_cli_exit_test(cli.import.exit1.${_name} 1 "${_args}")
     set_tests_properties(cli.import.exit1.${_name} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${_expect}")
   endforeach()
 endif()
-add_test(NAME cli.import.exit1.missing
-  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=import;${CMAKE_CURRENT_BINARY_DIR}/no_such.nrrd" -DEXPECT=1
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+needlesteer_cli_exit_test(cli.import.exit1.missing 1 "import;${CMAKE_CURRENT_BINARY_DIR}/no_such.nrrd")
 set_tests_properties(cli.import.exit1.missing PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "exit 1: needlesteer-cli: import: cannot import '[^']*no_such.nrrd': no such file or folder")
 foreach(_case "import.exit2.no_path|import" "import.exit2.bad_option|import;x.nrrd;--frobnicate"
@@ -92,9 +90,7 @@ foreach(_case "import.exit2.no_path|import" "import.exit2.bad_option|import;x.nr
   string(REPLACE "|" ";" _parts "${_case}")
   list(GET _parts 0 _name)
   list(SUBLIST _parts 1 -1 _args)
-  add_test(NAME cli.${_name}
-    COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
-  set_tests_properties(cli.${_name} PROPERTIES LABELS unit)
+  needlesteer_cli_exit_test(cli.${_name} 2 "${_args}")
 endforeach()
 # segment (issue 5): the phantom written by cli.phantom.both, segmented into labels and geometry.
 add_test(NAME cli.segment.phantom_json
@@ -108,14 +104,10 @@ set_tests_properties(cli.segment.phantom_dicom_human PROPERTIES LABELS unit FIXT
 add_test(NAME cli.segment.labels_readable COMMAND ${_cli} import ${CMAKE_CURRENT_BINARY_DIR}/cli_segment/labels.nrrd --json)
 set_tests_properties(cli.segment.labels_readable PROPERTIES LABELS unit FIXTURES_REQUIRED cli_segment
   PASS_REGULAR_EXPRESSION "\"size\": \\[[ \n]*260,[ \n]*140,[ \n]*40.*\"value_range\": \\[[ \n]*0,[ \n]*4")
-add_test(NAME cli.segment.exit1.missing
-  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=segment;${CMAKE_CURRENT_BINARY_DIR}/no_such.nrrd;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_segment_bad" -DEXPECT=1
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+needlesteer_cli_exit_test(cli.segment.exit1.missing 1 "segment;${CMAKE_CURRENT_BINARY_DIR}/no_such.nrrd;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_segment_bad")
 set_tests_properties(cli.segment.exit1.missing PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "exit 1: needlesteer-cli: segment: cannot import '[^']*no_such.nrrd'")
-add_test(NAME cli.segment.exit2.no_out
-  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=segment;x.nrrd" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
-set_tests_properties(cli.segment.exit2.no_out PROPERTIES LABELS unit)
+needlesteer_cli_exit_test(cli.segment.exit2.no_out 2 "segment;x.nrrd")
 # insert (issue 4): the closed loop of Fig. 11 on the built-in scenario and on a file; bad keys.
 set(_scenarios ${PROJECT_SOURCE_DIR}/tests/data/scenarios)
 add_test(NAME cli.insert.json
@@ -125,13 +117,9 @@ set_tests_properties(cli.insert.json PROPERTIES LABELS unit PASS_REGULAR_EXPRESS
 add_test(NAME cli.insert.file COMMAND ${_cli} insert --scenario ${_scenarios}/softer_controller.json --plant markers.noise=5e-5)
 set_tests_properties(cli.insert.file PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "scenario softer-controller: .*tip error in the plant: mean 0\\.[0-9]+ mm.*commands/s")
-add_test(NAME cli.insert.exit2.bad_key
-  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=insert;--controller;tissue.Young=1000" -DEXPECT=2
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+needlesteer_cli_exit_test(cli.insert.exit2.bad_key 2 "insert;--controller;tissue.Young=1000")
 set_tests_properties(cli.insert.exit2.bad_key PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "controller.tissue.Young")
-add_test(NAME cli.insert.exit1.bad_file
-  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=insert;--scenario;${_scenarios}/bad_key.json" -DEXPECT=1
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+needlesteer_cli_exit_test(cli.insert.exit1.bad_file 1 "insert;--scenario;${_scenarios}/bad_key.json")
 set_tests_properties(cli.insert.exit1.bad_file PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "bad_key.json: .*plant.tissue.Young")
 # mesh (issue 5): the phantom meshed by CGAL near a target count and by the paper's 2592-element box mesher.
@@ -147,9 +135,7 @@ foreach(_case "no_out|mesh;x.nrrd" "bad_target|mesh;x.nrrd;--out;${CMAKE_CURRENT
   string(REPLACE "|" ";" _parts "${_case}")
   list(GET _parts 0 _name)
   list(SUBLIST _parts 1 -1 _args)
-  add_test(NAME cli.mesh.exit2.${_name}
-    COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
-  set_tests_properties(cli.mesh.exit2.${_name} PROPERTIES LABELS unit)
+  needlesteer_cli_exit_test(cli.mesh.exit2.${_name} 2 "${_args}")
 endforeach()
 # sweep and bench --scenario (issue 4): the sensitivity study in parallel, and the closed-loop benchmark.
 add_test(NAME cli.sweep.mu_n
@@ -170,20 +156,16 @@ foreach(_case "bad_param|sweep;--param;mu_x;--values;1;--out;${CMAKE_CURRENT_BIN
   list(GET _parts -1 _expect)
   list(SUBLIST _parts 1 -1 _args)
   list(POP_BACK _args)
-  add_test(NAME cli.sweep.exit2.${_name}
-    COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${_args}" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  needlesteer_cli_exit_test(cli.sweep.exit2.${_name} 2 "${_args}")
   set_tests_properties(cli.sweep.exit2.${_name} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${_expect}")
 endforeach()
-add_test(NAME cli.sweep.exit1.bad_file
-  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
-          "-DARGS=sweep;--scenario;${_scenarios}/bad_key.json;--param;mu_n;--values;0.1;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_bad"
-          -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+needlesteer_cli_exit_test(cli.sweep.exit1.bad_file 1
+  "sweep;--scenario;${_scenarios}/bad_key.json;--param;mu_n;--values;0.1;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_bad")
 set_tests_properties(cli.sweep.exit1.bad_file PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "bad_key.json")
 add_test(NAME cli.bench.scenario COMMAND ${_cli} bench --scenario paper --commands 40 --json)
 set_tests_properties(cli.bench.scenario PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "\"commands_per_second\": [0-9.e+]+,.*\"constraint_space_speedup\": [0-9.e+]+,.*\"motion_space_commands_per_second\": [0-9.e+]+,.*\"phase_ms\": {[^}]*\"cc\"[^}]*\"cd\"[^}]*\"fm\"[^}]*\"sc\"[^}]*\"total\"")
-add_test(NAME cli.bench.exit2.commands_without_scenario
-  COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=bench;--commands;10" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+needlesteer_cli_exit_test(cli.bench.exit2.commands_without_scenario 2 "bench;--commands;10")
 set_tests_properties(cli.bench.exit2.commands_without_scenario PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--scenario")
 # The headless demo (scripts/demo.sh without a display): the closed loop on the paper scenario reaches its end.
 add_test(NAME cli.demo.json COMMAND ${_cli} demo --json)
