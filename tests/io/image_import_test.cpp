@@ -4,6 +4,8 @@
 // and the NRRD/MetaImage/NIfTI headers.
 #include "needlesteer/io/image_import.hpp"
 
+#include "temp_dir.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -31,24 +33,7 @@ const fs::path kItkData = "/usr/share/doc/insighttoolkit5-examples/examples/Data
   GTEST_SKIP() << "insighttoolkit5-examples' data is missing (" << kItkData \
                << "): install insighttoolkit5-examples"
 
-// A fresh folder under the system's temporary directory, removed at the end of the test.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name) {
-    path_ = fs::temp_directory_path() / ("needlesteer_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using needlesteer::test::TempDir;
 
 std::vector<unsigned char> readBytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -3,6 +3,8 @@
 // the VTK surface, and markers and trajectory handed over to the engine.
 #include "needlesteer/io/meshing.hpp"
 
+#include "temp_dir.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -135,12 +137,11 @@ TEST(MeshBox, PhantomFoamGivesThePapers2592Elements) {
   EXPECT_LT((h.trajectory[10].position(x) - engine::Vec3(p[0], p[1], p[2]) * 1e-3).norm(), 1e-12);
   EXPECT_FALSE(boxTetMesh({0, 0, 0}, {1, 0, 1}).ok());
   // VTU export that VTK reads back.
-  const fs::path vtu = fs::temp_directory_path() / ("needlesteer_box_" + std::to_string(::getpid()) + ".vtu");
-  ASSERT_TRUE(writeVtuTetMesh(*m, vtu.string()).ok());
-  auto back = readVtuTetMesh(vtu.string());
+  const needlesteer::test::TempDir dir("box");
+  ASSERT_TRUE(writeVtuTetMesh(*m, (dir / "box.vtu").string()).ok());
+  auto back = readVtuTetMesh((dir / "box.vtu").string());
   ASSERT_TRUE(back.ok()) << back.error();
   EXPECT_EQ(back->tetCount(), 2592);
-  fs::remove(vtu);
 }
 
 TEST(MeshSurface, FlyingEdgesSmoothedAndDecimatedBox) {
@@ -161,13 +162,11 @@ TEST(MeshSurface, FlyingEdgesSmoothedAndDecimatedBox) {
   auto s0 = extractSurface(im, full);
   ASSERT_TRUE(s0.ok());
   EXPECT_LT(s->triangles.size(), s0->triangles.size());
-  const fs::path dir = fs::temp_directory_path() / ("needlesteer_surface_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const needlesteer::test::TempDir dir("surface");
   ASSERT_TRUE(writeSurfaceStl(*s, (dir / "s.stl").string()).ok());
   ASSERT_TRUE(writeSurfaceVtp(*s, (dir / "s.vtp").string()).ok());
   EXPECT_EQ(fs::file_size(dir / "s.stl"), 84 + 50 * s->triangles.size());  // binary STL: header + 50 B each
   EXPECT_GT(fs::file_size(dir / "s.vtp"), 100u);
-  fs::remove_all(dir);
   LabelImage air = im;
   std::fill(air.labels.begin(), air.labels.end(), kLabelAir);
   EXPECT_FALSE(extractSurface(air).ok());

@@ -2,6 +2,8 @@
 // the same volume whether it is read back from its NRRD or from its DICOM series.
 #include "needlesteer/io/phantom.hpp"
 
+#include "temp_dir.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -20,23 +22,7 @@ namespace {
 
 using P3 = std::array<double, 3>;
 
-class TempDir {
- public:
-  explicit TempDir(const std::string& name) {
-    path_ = fs::temp_directory_path() / ("needlesteer_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using needlesteer::test::TempDir;
 
 std::string fileBytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
