@@ -79,11 +79,23 @@ void Scene::correctedIncrements(const Eigen::VectorXd& lambda, Eigen::VectorXd& 
   tissueDx += tissueFree_;
 }
 
-void Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
+Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
   Eigen::VectorXd needleDx, tissueDx;
   correctedIncrements(lambda, needleDx, tissueDx);
+  // A step that moves anything by more than a tenth of the scene's size is a blow-up, not a motion.
+  if (!needleDx.allFinite() || !tissueDx.allFinite()) return makeError("the corrective motion is not finite");
+  const double moveLimit = 0.1 * sceneSize_;
+  for (int n = 0; n < needle().nodeCount(); ++n)
+    if (needleDx.segment<3>(6 * n).norm() > moveLimit)
+      return makeError("the needle node " + std::to_string(n) + " would move " +
+                       std::to_string(needleDx.segment<3>(6 * n).norm() * 1e3) + " mm in one step (divergence)");
+  for (int n = 0; n < tissue_->nodeCount(); ++n)
+    if (tissueDx.segment<3>(3 * n).norm() > moveLimit)
+      return makeError("the tissue node " + std::to_string(n) + " would move " +
+                       std::to_string(tissueDx.segment<3>(3 * n).norm() * 1e3) + " mm in one step (divergence)");
   needle_->model().applyIncrement(needleDx);
   tissue_->applyIncrement(tissueDx);
+  return {};
 }
 
 Result<StepReport> Scene::step() {
@@ -125,21 +137,7 @@ Result<StepReport> Scene::attemptStep() {
   report.times.constraintSolve = msSince(t0);
 
   t0 = Clock::now();
-  Eigen::VectorXd needleDx, tissueDx;
-  correctedIncrements(lambda_, needleDx, tissueDx);
-  // A step that moves anything by more than a tenth of the scene's size is a blow-up, not a motion.
-  if (!needleDx.allFinite() || !tissueDx.allFinite()) return fail("the corrective motion is not finite");
-  const double moveLimit = 0.1 * sceneSize_;
-  for (int n = 0; n < needle().nodeCount(); ++n)
-    if (needleDx.segment<3>(6 * n).norm() > moveLimit)
-      return fail("the needle node " + std::to_string(n) + " would move " +
-                  std::to_string(needleDx.segment<3>(6 * n).norm() * 1e3) + " mm in one step (divergence)");
-  for (int n = 0; n < tissue_->nodeCount(); ++n)
-    if (tissueDx.segment<3>(3 * n).norm() > moveLimit)
-      return fail("the tissue node " + std::to_string(n) + " would move " +
-                  std::to_string(tissueDx.segment<3>(3 * n).norm() * 1e3) + " mm in one step (divergence)");
-  needle_->model().applyIncrement(needleDx);
-  tissue_->applyIncrement(tissueDx);
+  if (Status st = correctiveMotion(lambda_); !st) return fail(st.error());
   if (!tissue_->positions().allFinite()) return fail("the tissue positions are not finite");
   for (int i = 0; i < needle().nodeCount(); ++i)
     if (!needle().position(i).allFinite()) return fail("the needle positions are not finite");

@@ -90,7 +90,8 @@ class Scene {
   void buildConstraintJacobian();      // 2. H and δ_free (eq. 12, §III-C)
   Status computeCompliance();          // 3. W = H_n A_n⁻¹ H_nᵀ + H_v A_v⁻¹ H_vᵀ (eq. 19)
   Result<SolveReport> solveConstraints(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda);  // 4. (eq. 20)
-  void correctiveMotion(const Eigen::VectorXd& lambda);  // 5. x = x_free + A⁻¹ Hᵀ λ
+  // 5. x = x_free + A⁻¹ Hᵀ λ; refuses (changing nothing) a non-finite or blow-up increment.
+  Status correctiveMotion(const Eigen::VectorXd& lambda);
 
   // Needle and tissue displacements of the corrective motion for a λ, without applying them.
   void correctedIncrements(const Eigen::VectorXd& lambda, Eigen::VectorXd& needleDx, Eigen::VectorXd& tissueDx) const;
