@@ -171,3 +171,8 @@ set_tests_properties(cli.bench.exit2.commands_without_scenario PROPERTIES LABELS
 add_test(NAME cli.demo.json COMMAND ${_cli} demo --json)
 set_tests_properties(cli.demo.json PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
   PASS_REGULAR_EXPRESSION "\"status\": \"reached\"")
+# Further CLI tests, one file per subject (tests_<subject>.cmake), using the helpers above.
+file(GLOB _cli_test_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests_*.cmake)
+foreach(_f ${_cli_test_files})
+  include(${_f})
+endforeach()
