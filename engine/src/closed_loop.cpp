@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <deque>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "needlesteer/engine/paper_scene.hpp"
 
@@ -89,6 +93,8 @@ Pose limitedPose(const Pose& from, const Pose& to, double maxMove, double maxRot
 }
 
 }  // namespace
+
+const char* toString(LoopMode mode) { return mode == LoopMode::threaded ? "threaded" : "synchronous"; }
 
 std::vector<Vec3> paperTrajectory(double depth, double lateralOffset, int points) {
   std::vector<Vec3> p;
@@ -186,6 +192,19 @@ Status applyOverride(Scenario& s, const std::string& key, const std::string& val
     s.name = value;
     return {};
   }
+  if (key == "loop") {
+    if (value == "synchronous") s.loop = LoopMode::synchronous;
+    else if (value == "threaded") s.loop = LoopMode::threaded;
+    else return badValue(key, value, "must be synchronous or threaded");
+    return {};
+  }
+  if (key == "loop.robot_ticks") {
+    auto v = parseInt(key, value, 1);
+    if (!v) return makeError(v.error());
+    if (*v > 100) return badValue(key, value, "expected an integer in [1, 100]");
+    s.robotTicks = *v;
+    return {};
+  }
   if (key == "max_commands") {
     auto v = parseInt(key, value, 1);
     if (!v) return makeError(v.error());
@@ -238,6 +257,7 @@ Status applyOverride(Scenario& s, const std::string& key, const std::string& val
 Status validate(const Scenario& s) {
   if (s.trajectory.size() < 2) return makeError("scenario: the trajectory needs at least 2 points");
   if (s.maxCommands < 1) return makeError("scenario: max_commands must be >= 1");
+  if (s.robotTicks < 1 || s.robotTicks > 100) return makeError("scenario: loop.robot_ticks must be in [1, 100]");
   return {};
 }
 
@@ -253,113 +273,91 @@ SceneDescription sceneDescription(const ModelParameters& m) {
   return d;
 }
 
-Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space) {
-  if (Status st = validate(scenario); !st) return makeError(st.error());
-  using Clock = std::chrono::steady_clock;
-  const SceneDescription plantDesc = sceneDescription(scenario.plant);
-  const SceneDescription ctlDesc = sceneDescription(scenario.controller);
-  auto plantTraj = Trajectory::embed(scenario.trajectory, plantDesc.mesh.tets, restPositions(plantDesc.mesh));
-  if (!plantTraj) return makeError("plant trajectory: " + plantTraj.error());
-  auto ctlTraj = Trajectory::embed(scenario.trajectory, ctlDesc.mesh.tets, restPositions(ctlDesc.mesh));
-  if (!ctlTraj) return makeError("controller trajectory: " + ctlTraj.error());
-  auto plant = Scene::create(plantDesc);
-  if (!plant) return makeError("plant: " + plant.error());
-  auto ctlScene = Scene::create(ctlDesc);
-  if (!ctlScene) return makeError("controller: " + ctlScene.error());
+namespace {
 
-  // The plant's markers (model points in its deformed mesh), with noise and latency.
-  std::mt19937 rng(scenario.plant.markerSeed);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  const double sigma = scenario.plant.markerNoise;
-  auto observe = [&]() {
+// What the two simulations of one run share, set up once for both loop modes.
+struct Loop {
+  const Scenario& scenario;
+  SceneDescription plantDesc;
+  std::optional<Trajectory> plantTraj;
+  std::optional<Scene> plant, ctlScene;
+  std::optional<InverseController> ctl;
+  InverseControllerSettings set;
+  std::mt19937 rng;
+  std::normal_distribution<double> noise{0.0, 1.0};
+  std::deque<std::vector<Vec3>> pending;
+  ClosedLoopReport rep;
+  int inside = 0;
+
+  explicit Loop(const Scenario& s) : scenario(s), rng(s.plant.markerSeed) {}
+
+  Status create(JacobianSpace space) {
+    plantDesc = sceneDescription(scenario.plant);
+    const SceneDescription ctlDesc = sceneDescription(scenario.controller);
+    auto pt = Trajectory::embed(scenario.trajectory, plantDesc.mesh.tets, restPositions(plantDesc.mesh));
+    if (!pt) return makeError("plant trajectory: " + pt.error());
+    plantTraj = std::move(*pt);
+    auto ct = Trajectory::embed(scenario.trajectory, ctlDesc.mesh.tets, restPositions(ctlDesc.mesh));
+    if (!ct) return makeError("controller trajectory: " + ct.error());
+    auto p = Scene::create(plantDesc);
+    if (!p) return makeError("plant: " + p.error());
+    plant.emplace(std::move(*p));
+    auto c = Scene::create(ctlDesc);
+    if (!c) return makeError("controller: " + c.error());
+    ctlScene.emplace(std::move(*c));
+    set.eta = scenario.eta;
+    set.maxSpeed = scenario.maxSpeed;
+    set.space = space;
+    auto k = InverseController::create(*ctlScene, std::move(*ct), set);
+    if (!k) return makeError("controller: " + k.error());
+    ctl.emplace(std::move(*k));
+    // The plant's foam held at its markers' rest positions (see ModelParameters::holdMarkers).
+    if (scenario.plant.holdMarkers) {
+      std::vector<Vec3> rest;
+      for (const auto& m : plant->observations().modelPoints()) rest.push_back(m.position(plant->tissue().positions()));
+      plant->setObservations(rest);
+    }
+    rep.space = space;
+    rep.loop = scenario.loop;
+    rep.obstacleClearance = std::numeric_limits<double>::infinity();
+    return {};
+  }
+
+  // The controller's first step, with the first observations (factorisations, cached columns of the
+  // markers' nodes): setup, timed apart from the commands.
+  Status prime() {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (Status st = ctl->prime(); !st) return makeError("controller, first step: " + st.error());
+    rep.setupSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return {};
+  }
+
+  // The plant's markers (model points in its deformed mesh) with noise, delayed by `delay` calls.
+  const std::vector<Vec3>& observe(int delay) {
     std::vector<Vec3> m;
+    const double sigma = scenario.plant.markerNoise;
     for (const auto& p : plant->observations().modelPoints()) {
       Vec3 v = p.position(plant->tissue().positions());
       if (sigma > 0) v += sigma * Vec3(noise(rng), noise(rng), noise(rng));
       m.push_back(v);
     }
-    return m;
-  };
-  std::deque<std::vector<Vec3>> pending;
-  auto send = [&]() {
-    pending.push_back(observe());
-    while (static_cast<int>(pending.size()) > scenario.plant.markerLatency + 1) pending.pop_front();
-    ctlScene->setObservations(pending.front());
-  };
-  send();
-  // The plant's foam held at its markers' rest positions (see ModelParameters::holdMarkers).
-  if (scenario.plant.holdMarkers) {
-    std::vector<Vec3> rest;
-    for (const auto& p : plant->observations().modelPoints()) rest.push_back(p.position(plant->tissue().positions()));
-    plant->setObservations(rest);
+    pending.push_back(std::move(m));
+    while (static_cast<int>(pending.size()) > delay + 1) pending.pop_front();
+    return pending.front();
   }
 
-  InverseControllerSettings set;
-  set.eta = scenario.eta;
-  set.maxSpeed = scenario.maxSpeed;
-  set.space = space;
-  auto ctl = InverseController::create(*ctlScene, *ctlTraj, set);
-  if (!ctl) return makeError("controller: " + ctl.error());
-
-  ClosedLoopReport rep;
-  rep.space = space;
-  rep.obstacleClearance = std::numeric_limits<double>::infinity();
-  std::vector<double> fm, cd, cc, sc, total;
-  double controllerSeconds = 0;
-  int inside = 0;
-  Pose plantPose = plant->robotPose();
-  ControllerStatus status = ControllerStatus::progressing;
-  constexpr int kMaxPlantFailures = 20;
-  int plantFailuresInARow = 0;
-  std::string plantFailed;
-  for (int k = 0; k < scenario.maxCommands; ++k) {
-    const auto t0 = Clock::now();
-    auto r = ctl->command();
-    controllerSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    if (!r) return makeError("controller, command " + std::to_string(k) + ": " + r.error());
-    status = r->status;
-    if (status != ControllerStatus::progressing) {
-      rep.message = r->message;
-      break;
-    }
-    fm.push_back(r->times.fm);
-    cd.push_back(r->times.cd);
-    cc.push_back(r->times.cc);
-    sc.push_back(r->times.sc);
-    total.push_back(r->times.total);
-    // The plant's robot follows X, within the same velocity limit.
-    // A plant step that fails is rolled back (the plant's robot stays) and retried towards the next
-    // pose; many failures in a row end the run.
-    const Pose tried = limitedPose(plantPose, ctlScene->robotPose(), set.maxSpeed * set.period, set.maxRotation);
-    plant->setRobotPose(tried);
-    auto ps = plant->step();
-    if (!ps) {
-      ++rep.plantFailures;
-      plant->setRobotPose(plantPose);
-      if (++plantFailuresInARow > kMaxPlantFailures) {
-        plantFailed = "plant, command " + std::to_string(k) + ": " + ps.error();
-        break;
-      }
-      continue;
-    }
-    plantFailuresInARow = 0;
-    plantPose = tried;
-    send();
-
-    ClosedLoopSample s;
-    s.command = k;
-    s.command6 = r->command;
-    s.status = r->status;
+  // Ground truth of the plant after a step.
+  void record(ClosedLoopSample s, const StepReport& ps) {
     s.plantTip = plant->needle().tipPosition();
     const auto proj = plantTraj->project(s.plantTip, plant->tissue().positions());
     s.depth = proj.arcLength;
     s.tipError = proj.distance;
     s.inserted = plant->insertion().punctured();
-    s.controllerForce = ctlScene->lambda().norm();
     s.plantForce = plant->lambda().norm();
-    s.contactForce = ps->contactForce;
-    s.plantRows = ps->constraintRows;
-    rep.finite = rep.finite && s.plantTip.allFinite() && r->command.allFinite() && std::isfinite(s.plantForce);
+    s.contactForce = ps.contactForce;
+    s.plantRows = ps.constraintRows;
+    s.plantRobot = plant->robotPose().position;
+    rep.finite = rep.finite && s.plantTip.allFinite() && s.command6.allFinite() && std::isfinite(s.plantForce);
     if (s.inserted) {
       rep.meanError += s.tipError;
       rep.maxError = std::max(rep.maxError, s.tipError);
@@ -369,35 +367,313 @@ Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace s
       const Vec3 d = s.plantTip - scenario.obstacle.center;
       rep.obstacleClearance = std::min(rep.obstacleClearance, std::hypot(d.x(), d.y()) - scenario.obstacle.radius);
     }
+    if (s.robotPeriod > 0) rep.maxRobotSpeed = std::max(rep.maxRobotSpeed, s.robotMove / s.robotPeriod);
     rep.finalDepth = s.depth;
     rep.samples.push_back(s);
   }
+
+  void finish() {
+    rep.meanError /= std::max(inside, 1);
+    if (!scenario.hasObstacle) rep.obstacleClearance = 0;
+    // Shaft: the plant's needle nodes inside its deformed foam.
+    const auto& x = plant->tissue().positions();
+    for (int i = 0; i < plant->needle().nodeCount(); ++i) {
+      const Vec3 p = plant->needle().position(i);
+      rep.finite = rep.finite && p.allFinite();
+      if (!locatePoint(plantDesc.mesh.tets, x, p, 1e-9)) continue;
+      const double d = plantTraj->project(p, x).distance;
+      rep.shaftMeanError += d;
+      rep.shaftMaxError = std::max(rep.shaftMaxError, d);
+      ++rep.shaftNodes;
+    }
+    rep.shaftMeanError /= std::max(rep.shaftNodes, 1);
+    rep.finite = rep.finite && x.allFinite();
+  }
+};
+
+constexpr int kMaxPlantFailures = 20;
+
+struct PhaseSamples {
+  std::vector<double> fm, cd, cc, sc, total;
+  void add(const CommandTimes& t) {
+    fm.push_back(t.fm);
+    cd.push_back(t.cd);
+    cc.push_back(t.cc);
+    sc.push_back(t.sc);
+    total.push_back(t.total);
+  }
+  void write(ClosedLoopReport& r) const {
+    r.fm = median(fm);
+    r.cd = median(cd);
+    r.cc = median(cc);
+    r.sc = median(sc);
+    r.total = median(total);
+  }
+};
+
+using Clock = std::chrono::steady_clock;
+
+// Steps 1–3 of the header in turn: deterministic.
+Status runSynchronous(Loop& L) {
+  const Scenario& scenario = L.scenario;
+  ClosedLoopReport& rep = L.rep;
+  L.ctlScene->setObservations(L.observe(scenario.plant.markerLatency));
+  if (Status st = L.prime(); !st) return st;
+  PhaseSamples phases;
+  double controllerSeconds = 0;
+  Pose plantPose = L.plant->robotPose();
+  ControllerStatus status = ControllerStatus::progressing;
+  int plantFailuresInARow = 0;
+  std::string plantFailed;
+  const auto wall0 = Clock::now();
+  for (int k = 0; k < scenario.maxCommands; ++k) {
+    const auto t0 = Clock::now();
+    auto r = L.ctl->command();
+    controllerSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!r) return makeError("controller, command " + std::to_string(k) + ": " + r.error());
+    status = r->status;
+    if (status != ControllerStatus::progressing) {
+      rep.message = r->message;
+      break;
+    }
+    phases.add(r->times);
+    // The plant's robot follows X, within the same velocity limit.
+    // A plant step that fails is rolled back (the plant's robot stays) and retried towards the next
+    // pose; many failures in a row end the run.
+    const Pose tried = limitedPose(plantPose, L.ctlScene->robotPose(), L.set.maxSpeed * L.set.period, L.set.maxRotation);
+    L.plant->setRobotPose(tried);
+    auto ps = L.plant->step();
+    if (!ps) {
+      ++rep.plantFailures;
+      L.plant->setRobotPose(plantPose);
+      if (++plantFailuresInARow > kMaxPlantFailures) {
+        plantFailed = "plant, command " + std::to_string(k) + ": " + ps.error();
+        break;
+      }
+      continue;
+    }
+    plantFailuresInARow = 0;
+    ClosedLoopSample s;
+    s.command = k;
+    s.command6 = r->command;
+    s.status = r->status;
+    s.controllerForce = L.ctlScene->lambda().norm();
+    s.time = (k + 1) * L.set.period;
+    s.robotMove = (tried.position - plantPose.position).norm();
+    s.robotRotation = plantPose.orientation.angularDistance(tried.orientation);
+    s.robotPeriod = L.set.period;
+    s.commandMs = r->times.total;
+    plantPose = tried;
+    L.ctlScene->setObservations(L.observe(scenario.plant.markerLatency));
+    L.record(s, *ps);
+  }
+  rep.wallSeconds = std::chrono::duration<double>(Clock::now() - wall0).count();
   rep.commands = static_cast<int>(rep.samples.size());
-  rep.meanError /= std::max(inside, 1);
   rep.status = plantFailed.empty() ? toString(status) : "plant_failed";
   if (!plantFailed.empty()) rep.message = plantFailed;
   if (status == ControllerStatus::progressing && rep.message.empty()) rep.message = "max_commands reached";
   rep.commandsPerSecond = controllerSeconds > 0 ? rep.commands / controllerSeconds : 0.0;
-  rep.fm = median(fm);
-  rep.cd = median(cd);
-  rep.cc = median(cc);
-  rep.sc = median(sc);
-  rep.total = median(total);
-  if (!scenario.hasObstacle) rep.obstacleClearance = 0;
-  // Shaft: the plant's needle nodes inside its deformed foam.
-  const auto& x = plant->tissue().positions();
-  for (int i = 0; i < plant->needle().nodeCount(); ++i) {
-    const Vec3 p = plant->needle().position(i);
-    rep.finite = rep.finite && p.allFinite();
-    if (!locatePoint(plantDesc.mesh.tets, x, p, 1e-9)) continue;
-    const double d = plantTraj->project(p, x).distance;
-    rep.shaftMeanError += d;
-    rep.shaftMaxError = std::max(rep.shaftMaxError, d);
-    ++rep.shaftNodes;
+  phases.write(rep);
+  return {};
+}
+
+// Fig. 6: the simulation thread (the caller) and the robot thread. Everything the two share is in
+// Shared, under its mutex; the plant, its noise generator and the samples belong to the robot thread
+// until it is joined, the controller and its scene to the simulation thread.
+struct Shared {
+  std::mutex mutex;
+  std::condition_variable changed;
+  Pose command;            // the latest command X
+  int commandIndex = -1;
+  bool controllerDone = false;  // no more commands: the robot finishes its motion towards the last one
+  bool abort = false;           // stop now (an error on the simulation side)
+  std::vector<Vec3> observations;  // the latest markers
+  int observationTick = -1;
+  Pose robot;              // the plant's robot pose (its encoders)
+  bool robotDone = false;
+  std::string robotFailure;
+};
+
+void robotThread(Loop& L, Shared& sh) {
+  const double period = L.set.period;
+  const int ticks = L.scenario.robotTicks;
+  const double dt = period / ticks;
+  const int delay = L.scenario.plant.markerLatency * ticks;  // latency is given in commands
+  const auto tick = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
+  std::string failure;
+  try {
+    Pose pose = L.plant->robotPose();
+    int failuresInARow = 0, ticksAfterDone = 0;
+    const auto start = Clock::now();
+    auto next = start, last = start;
+    for (int t = 0;; ++t) {
+      next += tick;
+      if (next < Clock::now()) next = Clock::now();  // late (an overloaded machine): no burst of catch-up ticks
+      std::this_thread::sleep_until(next);
+      // The motion of this tick is limited by the time that has really passed since the last one
+      // (at most one nominal tick): the robot never exceeds its velocity limit, whatever the scheduling.
+      const auto now = Clock::now();
+      const double elapsed = std::min(dt, std::chrono::duration<double>(now - last).count());
+      last = now;
+      const double maxMove = L.set.maxSpeed * elapsed, maxRotation = L.set.maxRotation * elapsed / period;
+      Pose target;
+      int index = 0;
+      bool done = false;
+      {
+        std::lock_guard<std::mutex> lock(sh.mutex);
+        if (sh.abort) break;
+        target = sh.command;
+        index = sh.commandIndex;
+        done = sh.controllerDone;
+      }
+      const Pose tried = limitedPose(pose, target, maxMove, maxRotation);
+      const double move = (tried.position - pose.position).norm();
+      const double rotation = pose.orientation.angularDistance(tried.orientation);
+      // At the last command (the simulation leads by a few commands at most: bounded in any case).
+      if (done && ((move <= 1e-15 && rotation <= 1e-12) || ++ticksAfterDone > 100 * ticks)) break;
+      L.plant->setRobotPose(tried);
+      auto ps = L.plant->step();
+      if (!ps) {
+        ++L.rep.plantFailures;
+        L.plant->setRobotPose(pose);
+        if (++failuresInARow > kMaxPlantFailures) {
+          failure = "plant, tick " + std::to_string(t) + ": " + ps.error();
+          break;
+        }
+        continue;
+      }
+      failuresInARow = 0;
+      pose = tried;
+      ClosedLoopSample s;
+      s.command = std::max(index, 0);
+      s.time = std::chrono::duration<double>(now - start).count();
+      s.robotMove = move;
+      s.robotRotation = rotation;
+      s.robotPeriod = elapsed;
+      L.record(s, *ps);
+      const std::vector<Vec3>& m = L.observe(delay);
+      {
+        std::lock_guard<std::mutex> lock(sh.mutex);
+        sh.observations = m;
+        sh.observationTick = t;
+        sh.robot = pose;
+      }
+      sh.changed.notify_all();
+    }
+  } catch (const std::exception& e) {
+    failure = std::string("robot thread: ") + e.what();
   }
-  rep.shaftMeanError /= std::max(rep.shaftNodes, 1);
-  rep.finite = rep.finite && x.allFinite();
-  return rep;
+  {
+    std::lock_guard<std::mutex> lock(sh.mutex);
+    sh.robotDone = true;
+    sh.robotFailure = failure;
+  }
+  sh.changed.notify_all();
+}
+
+Status runThreaded(Loop& L) {
+  const Scenario& scenario = L.scenario;
+  ClosedLoopReport& rep = L.rep;
+  Shared sh;
+  sh.command = L.ctlScene->robotPose();
+  sh.robot = L.plant->robotPose();
+  sh.observations = L.observe(scenario.plant.markerLatency * scenario.robotTicks);
+  L.ctlScene->setObservations(sh.observations);
+  if (Status st = L.prime(); !st) return st;
+  const double period = L.set.period;
+  // The simulation may lead the robot by two commands' motion at most.
+  const double maxLead = 2 * L.set.maxSpeed * period, maxLeadRotation = 2 * L.set.maxRotation;
+  PhaseSamples phases;
+  double controllerSeconds = 0;
+  ControllerStatus status = ControllerStatus::progressing;
+  std::string failure;
+  int commands = 0;
+  const auto wall0 = Clock::now();
+  std::thread robot(robotThread, std::ref(L), std::ref(sh));
+  // Joins the robot thread on every way out of this function; without a normal finish, it stops at once.
+  struct Joiner {
+    std::thread& thread;
+    Shared& shared;
+    bool finished = false;
+    ~Joiner() {
+      {
+        std::lock_guard<std::mutex> lock(shared.mutex);
+        shared.controllerDone = true;
+        if (!finished) shared.abort = true;
+      }
+      shared.changed.notify_all();
+      if (thread.joinable()) thread.join();
+    }
+  } joiner{robot, sh};
+  const auto periodTicks = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+  auto next = Clock::now();
+  int seenTick = -1;
+  for (int k = 0; k < scenario.maxCommands; ++k) {
+    std::this_thread::sleep_until(next);
+    next += periodTicks;
+    {
+      std::unique_lock<std::mutex> lock(sh.mutex);
+      const Pose mine = L.ctlScene->robotPose();
+      // Wait while the robot lags more than maxLead behind (bounded: a robot thread that has stopped
+      // ends the wait).
+      sh.changed.wait(lock, [&] {
+        return sh.robotDone || ((sh.robot.position - mine.position).norm() <= maxLead &&
+                                sh.robot.orientation.angularDistance(mine.orientation) <= maxLeadRotation);
+      });
+      if (sh.robotDone) {
+        failure = sh.robotFailure.empty() ? "the robot thread stopped" : sh.robotFailure;
+        break;
+      }
+      if (sh.observationTick != seenTick) {
+        seenTick = sh.observationTick;
+        L.ctlScene->setObservations(sh.observations);
+      }
+    }
+    const auto t0 = Clock::now();
+    auto r = L.ctl->command();
+    controllerSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!r) return makeError("controller, command " + std::to_string(k) + ": " + r.error());
+    status = r->status;
+    if (status != ControllerStatus::progressing) {
+      rep.message = r->message;
+      break;
+    }
+    phases.add(r->times);
+    ++commands;
+    {
+      std::lock_guard<std::mutex> lock(sh.mutex);
+      sh.command = L.ctlScene->robotPose();
+      sh.commandIndex = k;
+    }
+  }
+  joiner.finished = true;
+  {
+    std::lock_guard<std::mutex> lock(sh.mutex);
+    sh.controllerDone = true;
+  }
+  sh.changed.notify_all();
+  robot.join();
+  if (failure.empty() && !sh.robotFailure.empty()) failure = sh.robotFailure;
+  rep.wallSeconds = std::chrono::duration<double>(Clock::now() - wall0).count();
+  rep.commands = commands;
+  rep.status = failure.empty() ? toString(status) : "plant_failed";
+  if (!failure.empty()) rep.message = failure;
+  if (status == ControllerStatus::progressing && rep.message.empty()) rep.message = "max_commands reached";
+  rep.commandsPerSecond = controllerSeconds > 0 ? commands / controllerSeconds : 0.0;
+  phases.write(rep);
+  return {};
+}
+
+}  // namespace
+
+Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space) {
+  if (Status st = validate(scenario); !st) return makeError(st.error());
+  Loop loop(scenario);
+  if (Status st = loop.create(space); !st) return makeError(st.error());
+  Status st = scenario.loop == LoopMode::threaded ? runThreaded(loop) : runSynchronous(loop);
+  if (!st) return makeError(st.error());
+  loop.finish();
+  return std::move(loop.rep);
 }
 
 }  // namespace needlesteer::engine

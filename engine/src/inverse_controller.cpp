@@ -48,7 +48,11 @@ Status InverseControllerSettings::validate() const {
 
 InverseController::InverseController(Scene& scene, Trajectory trajectory, InverseControllerSettings settings,
                                      CorotationalBeamModel needle)
-    : scene_(&scene), trajectory_(std::move(trajectory)), settings_(settings), prevNeedle_(std::move(needle)) {}
+    : scene_(&scene), trajectory_(std::move(trajectory)), settings_(settings), prevNeedle_(std::move(needle)) {
+  for (const auto& p : trajectory_.embedded()) trajectoryNodes_.insert(trajectoryNodes_.end(), p.nodes.begin(), p.nodes.end());
+  std::sort(trajectoryNodes_.begin(), trajectoryNodes_.end());
+  trajectoryNodes_.erase(std::unique(trajectoryNodes_.begin(), trajectoryNodes_.end()), trajectoryNodes_.end());
+}
 
 Result<InverseController> InverseController::create(Scene& scene, Trajectory trajectory,
                                                     InverseControllerSettings settings) {
@@ -110,7 +114,9 @@ Status InverseController::forwardStep(const Pose& pose, CommandTimes& times) {
 Status InverseController::prime() {
   if (primed_) return {};
   CommandTimes t;
-  return forwardStep(scene_->robotPose(), t);
+  if (Status st = forwardStep(scene_->robotPose(), t); !st) return st;
+  windowDepth_ = trajectory_.project(scene_->needle().tipPosition(), scene_->tissue().positions()).arcLength;
+  return {};
 }
 
 Result<Jacobian4x6> InverseController::constraintSpaceJacobian() {
@@ -121,7 +127,7 @@ Result<Jacobian4x6> InverseController::constraintSpaceJacobian() {
   const Vec3 tip0 = prevNeedle_.tipPosition();
   const Quat q0 = prevNeedle_.orientation(last);
   auto evaluate = [&](const Eigen::VectorXd& lambda) {
-    s.correctedIncrements(lambda, needleDx_, tissueDx_);
+    s.correctedIncrements(lambda, trajectoryNodes_, needleDx_, tissueDx_);  // the nodes E reads only
     const Vec3 tip = tip0 + needleDx_.segment<3>(6 * last);
     const Vec3 dir = expMap(needleDx_.segment<3>(6 * last + 3)) * (q0 * Vec3::UnitX());
     return objective(tip, dir, prevTissue_, tissueDx_);

@@ -26,6 +26,8 @@ Status InsertionParameters::validate() const {
         "must be in [0, 1]");
   check(std::isfinite(spacing) && spacing > 0, "d_n", spacing, "must be > 0 m");
   check(std::isfinite(contactDistance) && contactDistance > 0, "contact_distance", contactDistance, "must be > 0 m");
+  check(std::isfinite(activationLength) && activationLength >= 0, "activation_length", activationLength,
+        "must be >= 0 m");
   if (s.tellp() != 0) return makeError(s.str());
   return {};
 }
@@ -79,8 +81,13 @@ void NeedleInsertion::defineContact(ConstraintRows& rows, const ConstraintContex
 }
 
 void NeedleInsertion::defineSliding(ConstraintRows& rows, const ConstraintContext& ctx) {
-  for (const EmbeddedPoint& point : points_) {
+  const Vec3 tip = ctx.needle.tipPosition(), tipDir = ctx.needle.tipDirection();
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const EmbeddedPoint& point = points_[i];
     const Vec3 p = point.position(ctx.tissue);
+    // Not yet covered by the shaft by activationLength (see InsertionParameters): no rows yet. The
+    // entry point acts at once: it holds the needle in the puncture (with μ_n = 1 it sticks there).
+    if (i > 0 && tipDir.dot(tip - p) < params_.activationLength) continue;
     const ShaftPoint sp = projectOnShaft(ctx.needle, p);
     const auto [l1, l2] = orthonormalPair(sp.tangent);
     const int first = rows.beginBlock(ConstraintLaw::Sliding, 3, params_.axialResistance);

@@ -60,8 +60,18 @@ void Scene::buildConstraintJacobian() {
 Status Scene::computeCompliance() {
   const auto hn = rows_.needleJacobian(needle_->dofCount());
   const auto hv = rows_.tissueJacobian(tissue_->dofCount());
-  const Eigen::MatrixXd hnT = Eigen::MatrixXd(hn.transpose());
-  needle_->solve(hnT, needleResponse_);
+  // A_n⁻¹ H_nᵀ for the rows that touch the needle only (the observation rows, most of them, do not):
+  // the same columns, column by column, as solving for all of them, without the zero ones.
+  needleRows_.clear();
+  for (int r = 0; r < hn.outerSize(); ++r)
+    if (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator(hn, r)) needleRows_.push_back(r);
+  needleRhs_.setZero(needle_->dofCount(), Eigen::Index(needleRows_.size()));
+  for (size_t k = 0; k < needleRows_.size(); ++k)
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(hn, needleRows_[k]); it; ++it)
+      needleRhs_(it.col(), Eigen::Index(k)) = it.value();
+  needle_->solve(needleRhs_, needleSolved_);
+  needleResponse_.setZero(needle_->dofCount(), rows_.rows());
+  for (size_t k = 0; k < needleRows_.size(); ++k) needleResponse_.col(needleRows_[k]) = needleSolved_.col(Eigen::Index(k));
   Eigen::MatrixXd w = hn * needleResponse_, wv;
   if (Status st = tissue_->compliance(hv, wv); !st) return st;
   w += wv;
@@ -77,6 +87,14 @@ void Scene::correctedIncrements(const Eigen::VectorXd& lambda, Eigen::VectorXd& 
   needleDx = needleFree_ + needleResponse_ * lambda;
   tissue_->response(lambda, tissueDx);
   tissueDx += tissueFree_;
+}
+
+void Scene::correctedIncrements(const Eigen::VectorXd& lambda, const std::vector<int>& tissueNodes,
+                                Eigen::VectorXd& needleDx, Eigen::VectorXd& tissueDx) const {
+  needleDx.noalias() = needleResponse_ * lambda;
+  needleDx += needleFree_;
+  tissue_->response(lambda, tissueNodes, tissueDx);
+  for (int n : tissueNodes) tissueDx.segment<3>(3 * n) += tissueFree_.segment<3>(3 * n);
 }
 
 Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {

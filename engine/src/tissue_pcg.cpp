@@ -15,6 +15,7 @@ Status TissueSystem::factoriseRest() {
   if (!st) return st;
   restSlot_.clear();
   slots_ = 0;
+  restActiveNodes_.clear();  // A₀ may have changed (regularisation, mode)
   restFactorised_ = true;
   return {};
 }

@@ -133,18 +133,14 @@ void TissueSystem::ensureRestColumns(const std::vector<int>& nodes) {
   for (int n : nodes)
     if (!restSlot_.count(n)) missing.push_back(n);
   if (missing.empty()) return;
-  if (restColumns_.cols() < 3 * (slots_ + int(missing.size()))) {
-    Eigen::MatrixXd grown(dofCount(), std::max<Eigen::Index>(3 * (slots_ + int(missing.size())), 2 * restColumns_.cols()));
-    grown.leftCols(3 * slots_) = restColumns_.leftCols(3 * slots_);
-    restColumns_.swap(grown);
-  }
+  if (restColumns_.size() > static_cast<size_t>(slots_)) restColumns_.resize(static_cast<size_t>(slots_));  // after a refactorisation
   Eigen::MatrixXd e = Eigen::MatrixXd::Zero(dofCount(), 3 * Eigen::Index(missing.size())), x;
   for (size_t k = 0; k < missing.size(); ++k)
     if (!fixed_[static_cast<size_t>(missing[k])])
       for (int c = 0; c < 3; ++c) e(3 * missing[k] + c, 3 * Eigen::Index(k) + c) = 1.0;
   restChol_.solve(e, x);
   for (size_t k = 0; k < missing.size(); ++k) {
-    restColumns_.middleCols<3>(3 * slots_) = x.middleCols<3>(3 * Eigen::Index(k));
+    restColumns_.emplace_back(x.middleCols<3>(3 * Eigen::Index(k)));
     restSlot_[missing[k]] = slots_++;
   }
 }
@@ -174,6 +170,8 @@ Status TissueSystem::compliance(const RowMatrix& hv, Eigen::MatrixXd& wv) {
   activeNodes_.erase(std::unique(activeNodes_.begin(), activeNodes_.end()), activeNodes_.end());
   ensureRestColumns(activeNodes_);
   const Eigen::Index m = Eigen::Index(activeNodes_.size());
+  activeSlots_.resize(activeNodes_.size());
+  for (size_t a = 0; a < activeNodes_.size(); ++a) activeSlots_[a] = restSlot_.at(activeNodes_[a]);
   triplets_.clear();
   for (int r = 0; r < hv.outerSize(); ++r)
     for (RowMatrix::InnerIterator it(hv, r); it; ++it) {
@@ -185,15 +183,20 @@ Status TissueSystem::compliance(const RowMatrix& hv, Eigen::MatrixXd& wv) {
     }
   activeH_.resize(hv.rows(), 3 * m);
   activeH_.setFromTriplets(triplets_.begin(), triplets_.end());
-  restActive_.resize(3 * m, 3 * m);  // A₀⁻¹ on the active DoFs
-  for (Eigen::Index a = 0; a < m; ++a) {
-    const int slot = restSlot_.at(activeNodes_[size_t(a)]);
-    for (Eigen::Index b = 0; b < m; ++b)
-      restActive_.block<3, 3>(3 * b, 3 * a) = restColumns_.block<3, 3>(3 * activeNodes_[size_t(b)], 3 * slot);
+  // A₀⁻¹ on the active DoFs: constant while the same nodes are touched (most steps: A₀ is the rest
+  // matrix, only H̃ turns with the rotations), gathered again only when the set changes.
+  if (activeNodes_ != restActiveNodes_) {
+    restActive_.resize(3 * m, 3 * m);
+    for (Eigen::Index a = 0; a < m; ++a) {
+      const int slot = activeSlots_[size_t(a)];
+      for (Eigen::Index b = 0; b < m; ++b)
+        restActive_.block<3, 3>(3 * b, 3 * a) = restColumns_[size_t(slot)].middleRows<3>(3 * activeNodes_[size_t(b)]);
+    }
+    restActiveNodes_ = activeNodes_;
   }
   // H̃ has at most 12 entries a row: both products below are sparse × dense.
-  const Eigen::MatrixXd t = restActive_ * activeH_.transpose();
-  wv.noalias() = activeH_ * t;
+  restTimesH_.noalias() = restActive_ * activeH_.transpose();
+  wv.noalias() = activeH_ * restTimesH_;
   return {};
 }
 
@@ -208,11 +211,35 @@ void TissueSystem::response(const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) 
     dx = pcgResponse_ * lambda;
     return;
   }
-  const Eigen::VectorXd g = activeH_.transpose() * lambda;  // R̄ᵀ H_vᵀ λ on the active DoFs
-  dx.setZero(dofCount());
+  // One solve with the rest factor, A₀⁻¹ (R̄ᵀ H_vᵀ λ): the same as Σ_a (cached columns of node a) g_a
+  // (what W_v was built from) up to rounding, reading the factor once instead of 3N × 3m columns.
+  responseG_.noalias() = activeH_.transpose() * lambda;  // R̄ᵀ H_vᵀ λ on the active DoFs
+  responseRhs_.setZero(dofCount(), 1);
   for (size_t a = 0; a < activeNodes_.size(); ++a)
-    dx.noalias() += restColumns_.middleCols<3>(3 * restSlot_.at(activeNodes_[a])) * g.segment<3>(3 * Eigen::Index(a));
+    if (!fixed_[static_cast<size_t>(activeNodes_[a])])  // as for the cached columns: none on a fixed node
+      responseRhs_.block<3, 1>(3 * activeNodes_[a], 0) = responseG_.segment<3>(3 * Eigen::Index(a));
+  restChol_.solve(responseRhs_, responseX_);
+  dx = responseX_.col(0);
   rotateFromRest(dx);
+}
+
+void TissueSystem::response(const Eigen::VectorXd& lambda, const std::vector<int>& nodes, Eigen::VectorXd& dx) const {
+  if (activeMode_ == TissueSolverMode::exact) {  // the back-substitution gives all nodes at once
+    response(lambda, dx);
+    return;
+  }
+  if (dx.size() != dofCount()) dx.setZero(dofCount());
+  if (activeMode_ == TissueSolverMode::pcg) {
+    for (int n : nodes) dx.segment<3>(3 * n).noalias() = pcgResponse_.middleRows<3>(3 * n) * lambda;
+    return;
+  }
+  responseG_.noalias() = activeH_.transpose() * lambda;
+  for (int n : nodes) {
+    Vec3 v = Vec3::Zero();
+    for (size_t a = 0; a < activeNodes_.size(); ++a)
+      v.noalias() += restColumns_[size_t(activeSlots_[a])].middleRows<3>(3 * n) * responseG_.segment<3>(3 * Eigen::Index(a));
+    dx.segment<3>(3 * n) = nodal_[static_cast<size_t>(n)] * v;
+  }
 }
 
 void TissueSystem::applyIncrement(const Eigen::VectorXd& dx) {

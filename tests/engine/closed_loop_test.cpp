@@ -86,8 +86,8 @@ TEST(ClosedLoop, EqualParametersFollowTheCurvedTrajectoryInThePlant) {
   ASSERT_TRUE(r.ok()) << r.error();
   print("equal parameters", *r);
   EXPECT_TRUE(r->finite);
-  // Measured: mean 0.009 mm, max 0.91 mm (at puncture), 78.1 mm deep; the run ends `stuck` at
-  // 78 mm when the controller's own step diverges (rolled back), 2 mm before the end of the path.
+  // Measured: `reached` after 434 commands, mean 0.013 mm, max 0.91 mm (at puncture), 79.6 mm deep,
+  // shaft mean 0.10 mm, max 0.68 mm.
   EXPECT_NE(r->status, "plant_failed") << r->message;
   EXPECT_GT(r->finalDepth, 0.075);
   EXPECT_LT(r->meanError, 0.1e-3);
@@ -109,7 +109,7 @@ TEST(ClosedLoop, ControllerStiffnessOffByTwentyPercentStillFollows) {
   ASSERT_TRUE(r.ok()) << r.error();
   print("controller E -20%", *r);
   EXPECT_TRUE(r->finite);
-  // Measured: mean 0.22 mm, max 0.91 mm, 75.8 mm deep (the paper: 0.75 to 1.1 mm mean).
+  // Measured: `reached`, mean 0.32 mm, max 1.00 mm, 78.6 mm deep (the paper: 0.75 to 1.1 mm mean).
   EXPECT_NE(r->status, "plant_failed") << r->message;
   EXPECT_GT(r->finalDepth, 0.072);
   EXPECT_LT(r->meanError, 1.1e-3);
@@ -128,4 +128,101 @@ TEST(ClosedLoop, StickyNeedleEndsStuckWithoutNaN) {
   EXPECT_FALSE(r->message.empty());
   EXPECT_TRUE(r->finite);
   EXPECT_LT(r->finalDepth, 0.040);
+}
+
+// Fig. 6: the simulation thread produces commands while the robot thread interpolates the plant's
+// robot towards the latest one. The paper's published figures for this loop: mean ≤ 0.75 mm,
+// max ≤ 1.2 mm; the robot never exceeds the 25 mm/s of the scenario, measured on the wall clock.
+TEST(ClosedLoop, ThreadedLoopFollowsWithinThePapersFiguresAndTheVelocityLimit) {
+  ne::Scenario s = coarseScenario();
+  ASSERT_TRUE(ne::applyOverride(s, "loop", "threaded").ok());
+  auto r = ne::runClosedLoop(s);
+  ASSERT_TRUE(r.ok()) << r.error();
+  print("threaded", *r);
+  EXPECT_EQ(r->loop, ne::LoopMode::threaded);
+  EXPECT_TRUE(r->finite);
+  EXPECT_EQ(r->status, "reached") << r->message;
+  EXPECT_GT(r->finalDepth, 0.075);
+  EXPECT_LE(r->meanError, 0.75e-3);
+  EXPECT_LE(r->maxError, 1.2e-3);
+  // The robot ticked more often than commands came (it interpolates), each tick within the limit.
+  EXPECT_GT(static_cast<int>(r->samples.size()), r->commands);
+  double travelled = 0;
+  for (const auto& x : r->samples) {
+    ASSERT_GT(x.robotPeriod, 0.0);
+    EXPECT_LE(x.robotMove, s.maxSpeed * x.robotPeriod * (1 + 1e-12) + 1e-15) << "at t = " << x.time << " s";
+    travelled += x.robotMove;
+  }
+  EXPECT_LE(r->maxRobotSpeed, s.maxSpeed * (1 + 1e-12));
+  EXPECT_GT(travelled, 0.075);  // the robot really carried the needle in
+}
+
+// The synchronous mode is deterministic: two runs give bit-identical samples.
+TEST(ClosedLoop, SynchronousLoopIsDeterministic) {
+  ne::Scenario s = coarseScenario();
+  s.maxCommands = 150;
+  ASSERT_TRUE(ne::applyOverride(s, "markers.noise", "5e-5").ok());  // the seeded noise too
+  auto a = ne::runClosedLoop(s);
+  auto b = ne::runClosedLoop(s);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->loop, ne::LoopMode::synchronous);
+  ASSERT_EQ(a->samples.size(), b->samples.size());
+  ASSERT_GT(a->samples.size(), 100u);
+  for (size_t i = 0; i < a->samples.size(); ++i) {
+    ASSERT_EQ(a->samples[i].plantTip, b->samples[i].plantTip) << "sample " << i;
+    ASSERT_EQ(a->samples[i].tipError, b->samples[i].tipError) << "sample " << i;
+    ASSERT_EQ(a->samples[i].command6, b->samples[i].command6) << "sample " << i;
+  }
+  EXPECT_EQ(a->meanError, b->meanError);
+  EXPECT_EQ(a->shaftMaxError, b->shaftMaxError);
+}
+
+TEST(Scenario, LoopModeKeys) {
+  ne::Scenario s = ne::paperScenario();
+  EXPECT_EQ(s.loop, ne::LoopMode::synchronous);
+  ASSERT_TRUE(ne::applyOverride(s, "loop", "threaded").ok());
+  EXPECT_EQ(s.loop, ne::LoopMode::threaded);
+  ASSERT_TRUE(ne::applyOverride(s, "loop.robot_ticks", "4").ok());
+  EXPECT_EQ(s.robotTicks, 4);
+  auto bad = ne::applyOverride(s, "loop", "async");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().find("'loop'"), std::string::npos) << bad.error();
+  EXPECT_FALSE(ne::applyOverride(s, "loop.robot_ticks", "0").ok());
+}
+
+// d_n = 20 mm (the paper's sweep, 5 to 40 mm: average error 0.79 to 3.4 mm). Regression: a coupling
+// point created at the tip 0.8 mm before the end of the path tied the tip laterally to the foam that
+// carries the target; the controller dragged the foam sideways chasing it (plant shaft error 14 mm,
+// the deformed path stretched to 92.8 mm). Fixed by InsertionParameters::activationLength.
+TEST(ClosedLoop, SlidingPointsEveryTwentyMillimetresReachTheEnd) {
+  ne::Scenario s = coarseScenario();
+  ASSERT_TRUE(ne::applyOverride(s, "d_n", "0.02").ok());
+  auto r = ne::runClosedLoop(s);
+  ASSERT_TRUE(r.ok()) << r.error();
+  print("d_n = 20 mm", *r);
+  EXPECT_TRUE(r->finite);
+  EXPECT_EQ(r->status, "reached") << r->message;
+  EXPECT_GT(r->finalDepth, 0.075);
+  EXPECT_LT(r->finalDepth, 0.088);  // the 80 mm path stretched by 10 % at most, not a foam dragged with the tip
+  EXPECT_LE(r->meanError, 1.1e-3);
+  EXPECT_LE(r->shaftMeanError, 3.4e-3);  // the paper's worst average, at d_n = 40 mm
+  EXPECT_LT(r->shaftMaxError, 7e-3);
+}
+
+// Marker noise σ = 0.05 mm on each coordinate (fixed seed): the registration on noisy markers keeps
+// the tip on the path within the paper's figures. Regression: this run ended `stuck` at 13.5 mm while
+// each new coupling point tied the tip to the foam (InsertionParameters::activationLength); the
+// noise made the then uncontrollable lateral error jump from one command to the next.
+TEST(ClosedLoop, NoisyMarkersStillFollowWithinThePapersFigures) {
+  ne::Scenario s = coarseScenario();
+  ASSERT_TRUE(ne::applyOverride(s, "plant.markers.noise", "5e-5").ok());
+  ASSERT_TRUE(ne::applyOverride(s, "plant.markers.seed", "1").ok());
+  auto r = ne::runClosedLoop(s);
+  ASSERT_TRUE(r.ok()) << r.error();
+  print("markers.noise = 0.05 mm", *r);
+  EXPECT_TRUE(r->finite);
+  EXPECT_EQ(r->status, "reached") << r->message;
+  EXPECT_GT(r->finalDepth, 0.075);
+  EXPECT_LE(r->meanError, 0.75e-3);
+  EXPECT_LE(r->maxError, 1.2e-3);
 }

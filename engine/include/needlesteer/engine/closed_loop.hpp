@@ -7,6 +7,14 @@
 //   3. the plant's marker positions (its model points m̄ in its deformed mesh, plus Gaussian noise σ,
 //      optionally delayed by k commands) become the controller's observations (Scene::setObservations),
 //      used by the controller's next step (the corrective step of Fig. 11).
+// Two loop modes (Fig. 6):
+//  - synchronous (default, deterministic: the tests' mode): the three steps above in turn, one plant
+//    step per command;
+//  - threaded: a simulation thread produces commands from the latest observations while a robot
+//    thread, ticking `robotTicks` times per command period in real time, interpolates the plant's
+//    robot pose towards the latest command under the velocity limit, steps the plant and publishes its
+//    markers. The simulation thread is paced at the command period and never runs more than two
+//    commands ahead of the robot (the robot's pose is read back, as from its encoders).
 // Ground truth is measured in the plant only: the distance from the plant's needle tip to the desired
 // trajectory embedded in the plant's mesh (the same physical curve, deformed with the plant), and at
 // the end the distances of the plant's inserted shaft nodes to it.
@@ -45,6 +53,9 @@ struct Obstacle {
   double radius = 0.003;             // ... that the straight insertion along y = 30 mm would hit
 };
 
+enum class LoopMode { synchronous, threaded };
+const char* toString(LoopMode mode);
+
 struct Scenario {
   std::string name = "paper";
   std::vector<Vec3> trajectory;  // trajectory.points [m], in the rest configuration
@@ -54,6 +65,8 @@ struct Scenario {
   double eta = 0.2;              // controller.eta
   double maxSpeed = 0.025;       // controller.max_speed [m/s]
   ModelParameters plant, controller;
+  LoopMode loop = LoopMode::synchronous;  // loop: synchronous | threaded
+  int robotTicks = 2;            // loop.robot_ticks: robot (and plant) ticks per command period (threaded)
 };
 
 // The built-in scenario `paper` (§VI-A): the paper's foam and needle (paper_scene.hpp), ν = 0.45,
@@ -70,7 +83,8 @@ std::vector<Vec3> paperTrajectory(double depth = 0.080, double lateralOffset = 0
 // solver.tissue, mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed, markers.hold) apply to both
 // simulations, or to one with the prefix "plant." or "controller."; scenario keys: name,
 // trajectory.points "x,y,z;x,y,z;...", trajectory.paper "depth,offset", obstacle "x,y,z,r" or "none",
-// max_commands, controller.eta, controller.max_speed. An unknown key or a bad value is an error naming it.
+// max_commands, controller.eta, controller.max_speed, loop (synchronous|threaded), loop.robot_ticks.
+// An unknown key or a bad value is an error naming it.
 Status applyOverride(Scenario& scenario, const std::string& key, const std::string& value);
 Status applyOverride(ModelParameters& model, const std::string& key, const std::string& value);
 Status validate(const Scenario& scenario);
@@ -89,6 +103,12 @@ struct ClosedLoopSample {
   int plantRows = 0;             // constraint rows of the plant's step
   ControllerStatus status = ControllerStatus::progressing;
   Vec3 plantTip = Vec3::Zero();
+  double time = 0;                 // [s]: command × period (synchronous), wall clock since the start (threaded)
+  Vec3 plantRobot = Vec3::Zero();  // the plant's robot position after the step [m]
+  double robotMove = 0;            // its translation over this step [m] ...
+  double robotRotation = 0;        // ... and rotation [rad]
+  double commandMs = 0;            // the controller's command (synchronous mode) [ms]
+  double robotPeriod = 0;          // over this time [s] (velocity = robotMove / robotPeriod; threaded: measured)
 };
 
 struct ClosedLoopReport {
@@ -100,12 +120,16 @@ struct ClosedLoopReport {
   double obstacleClearance = 0;  // smallest distance from the plant's tip to the obstacle's surface [m]
   int commands = 0;
   int plantFailures = 0;         // plant steps that failed (rolled back, retried at the next command)
-  double commandsPerSecond = 0;  // controller's wall clock only
+  double commandsPerSecond = 0;  // controller's wall clock only, its first step (setup) excluded
+  double setupSeconds = 0;       // the controller's first step: factorisations and cached columns [s]
   std::string status;            // progressing (max_commands hit), reached, stuck, plant_failed
   std::string message;
   JacobianSpace space = JacobianSpace::constraint;
   double fm = 0, cd = 0, cc = 0, sc = 0, total = 0;  // medians per command [ms]
   bool finite = true;
+  LoopMode loop = LoopMode::synchronous;
+  double maxRobotSpeed = 0;     // largest robotMove / robotPeriod over the run [m/s]
+  double wallSeconds = 0;       // the whole loop, both threads [s]
 };
 
 Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space = JacobianSpace::constraint);

@@ -17,7 +17,8 @@
 //      from the state p̄ before that step, and its result p = p̄ + Δp(X) as the reference E⁰ = E(X, p);
 //   2. constraint space (Algorithm 1, lines 8–13): for each δX_i, new base-row violations
 //      RobotBaseConstraint::violation(p̄, X + δX_i), solve with the same W, corrective increments
-//      (not applied), E(X + δX_i, p̄ + Δp_i) → J[:, i]; no factorisation;
+//      (not applied), E(X + δX_i, p̄ + Δp_i) → J[:, i]; no factorisation, and the increments are
+//      formed on the needle and on the trajectory's tissue nodes only (what E reads), not the mesh;
 //      motion space (the reference, "every step repeated"): restore p̄, set X + δX_i, Scene::step(),
 //      E → J[:, i]; then restore p̄ and step with X again (7 factorisations);
 //   3. dX = J⁺ E⁰, limited; X ← X + dX; Scene::step() — lines 15–18 merged with lines 1–4 of the next
@@ -145,6 +146,7 @@ class InverseController {
   std::optional<SceneState> prevFull_;
   // Work buffers of the constraint-space Jacobian.
   Eigen::VectorXd deltaFree_, lambda_, needleDx_, tissueDx_;
+  std::vector<int> trajectoryNodes_;  // the tissue nodes the objective reads (the trajectory's)
   double lastSolveMs_ = 0;
   int lastSolves_ = 0;
   // Stall detection.

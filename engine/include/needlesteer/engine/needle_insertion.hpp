@@ -4,7 +4,8 @@
 //    the closest point of the tissue surface. Puncture happens when the contact force exceeds p_f.
 //  - After puncture, H_ψ: sliding constraints along the inserted shaft, one every d_n, each embedded in
 //    a tetrahedron by barycentric coordinates, re-projected onto the current shaft every step, with an
-//    axial resistance μ_n ∈ [0, 1] and two bilateral lateral rows; removed on retraction.
+//    axial resistance μ_n ∈ [0, 1] and two bilateral lateral rows, acting once the shaft has covered
+//    the point by InsertionParameters::activationLength; removed on retraction.
 #include <vector>
 
 #include "needlesteer/engine/constraint_context.hpp"
@@ -20,6 +21,16 @@ struct InsertionParameters {
   double axialResistance = 0.1;   // μ_n ∈ [0, 1]
   double spacing = 0.007;         // d_n [m]
   double contactDistance = 1e-3;  // the tip–surface contact is active below this gap [m]
+  // A coupling point is created at the tip; its sliding rows act once the shaft has covered it by this
+  // length [m] (all but the entry point, which holds the needle in the puncture at once). A point acting at the tip itself ties the tip laterally to the tissue that also carries
+  // the target just ahead: the lateral tip error becomes uncontrollable (J loses two singular values)
+  // until the tip has advanced, and when that happens near the end of the path (d_n = 20 mm puts a
+  // point at 79.2 mm of an 80 mm path) the controller drags the foam sideways at full speed chasing a
+  // target that moves with the tip (plant shaft error 14 mm). With 3 mm (about an element: 5 × 10 ×
+  // 3.3 mm in the paper's mesh) the tip always keeps a free length to steer with. Closed loop, scenario
+  // paper: d_n = 7 mm shaft max 1.29 -> 0.68 mm; 1 and 2 mm gave a max tip error of 1.41 and 1.08 mm
+  // with the controller's E 20 % low, 3 mm 1.00 mm (tests/engine/closed_loop_test.cpp).
+  double activationLength = 3e-3;
   Status validate() const;
 };
 

@@ -95,6 +95,10 @@ class Scene {
 
   // Needle and tissue displacements of the corrective motion for a λ, without applying them.
   void correctedIncrements(const Eigen::VectorXd& lambda, Eigen::VectorXd& needleDx, Eigen::VectorXd& tissueDx) const;
+  // The same with the tissue increment on the listed nodes only (TissueSystem::response): the entries
+  // of the other nodes are unspecified. Allocates nothing once the vectors have their sizes.
+  void correctedIncrements(const Eigen::VectorXd& lambda, const std::vector<int>& tissueNodes,
+                           Eigen::VectorXd& needleDx, Eigen::VectorXd& tissueDx) const;
 
   const ConstraintRows& rows() const { return rows_; }
   const Eigen::MatrixXd& compliance() const { return solver_.compliance(); }
@@ -124,6 +128,8 @@ class Scene {
   Eigen::VectorXd tissueLoad_, needleLoad_;
   Eigen::VectorXd tissueFree_, needleFree_;
   Eigen::MatrixXd needleResponse_;  // A_n⁻¹ H_nᵀ
+  std::vector<int> needleRows_;     // the rows of H with needle entries ...
+  Eigen::MatrixXd needleRhs_, needleSolved_;  // ... their H_nᵀ columns and A_n⁻¹ of them
   Eigen::VectorXd lambda_;
   PhaseTimes times_;
 };

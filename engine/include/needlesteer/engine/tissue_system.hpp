@@ -52,6 +52,11 @@ class TissueSystem {
   Status compliance(const RowMatrix& hv, Eigen::MatrixXd& wv);
   // dx = A_v⁻¹ H_vᵀ λ with the H_v of the last compliance().
   void response(const Eigen::VectorXd& lambda, Eigen::VectorXd& dx) const;
+  // The same on the listed nodes only: their entries of dx (sized 3N) are written, the others are left
+  // as they are. The inverse loop's objective reads a few nodes (the trajectory's), and in the fast
+  // modes this costs 3·|nodes| × 3m instead of 3N × 3m (m: the nodes H_v touches). Allocates nothing
+  // once dx has its size.
+  void response(const Eigen::VectorXd& lambda, const std::vector<int>& nodes, Eigen::VectorXd& dx) const;
   // x ← x + dx (fixed nodes never move).
   void applyIncrement(const Eigen::VectorXd& dx);
   long factorNonZeros() const { return (mode_ == TissueSolverMode::exact ? chol_ : restChol_).factorNonZeros(); }
@@ -99,11 +104,19 @@ class TissueSystem {
   std::vector<std::vector<std::pair<int, double>>> nodeElements_;  // per node: (element, volume)
   std::vector<Mat3> nodal_;                 // R̄ per node
   std::unordered_map<int, int> restSlot_;   // node → its 3 columns in restColumns_
-  Eigen::MatrixXd restColumns_;             // A₀⁻¹ e_{3n+c} of the cached nodes (3N × 3·slots)
+  // Per slot, A₀⁻¹ e_{3n+c} of a cached node (3N × 3): a list, so that caching one more node (a new
+  // coupling point) copies nothing (one matrix grown by doubling cost a 10 ms copy mid-insertion).
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> restColumns_;
   int slots_ = 0;
+  std::vector<int> activeSlots_;            // restSlot_ of each of activeNodes_ (warped)
+  // Work buffers of response(): the const response() must not run on one object from two threads at once.
+  mutable Eigen::VectorXd responseG_;
+  mutable Eigen::MatrixXd responseRhs_, responseX_;
   std::vector<int> activeNodes_;            // nodes touched by the last H_v
   RowMatrix activeH_;                       // H̃ = H_v R̄ on the active nodes' DoFs: rows × 3·active
-  Eigen::MatrixXd restActive_;              // A₀⁻¹ restricted to the active DoFs
+  Eigen::MatrixXd restActive_;              // A₀⁻¹ restricted to the active DoFs ...
+  std::vector<int> restActiveNodes_;        // ... of these nodes (empty: to gather again)
+  Eigen::MatrixXd restTimesH_;              // restActive_ H̃ᵀ (work buffer)
   std::vector<Eigen::Triplet<double>> triplets_;
 };
 
