@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "needlesteer/io/closed_loop_plots.hpp"
 #include "needlesteer/io/scenario_file.hpp"
 
 namespace needlesteer::cli {
@@ -62,7 +63,7 @@ Command insertCommand() {
                {"plant", true, true, "set a plant parameter, e.g. tissue.E=1300 (repeatable)", "KEY=VALUE"},
                {"controller", true, true, "set a controller parameter, e.g. tissue.E=1040 (repeatable)", "KEY=VALUE"},
                {"jacobian", true, false, "constraint (default) or motion", "SPACE"},
-               {"out", true, false, "folder for report.json and timeseries.csv (created if needed)", "DIR"},
+               {"out", true, false, "folder for report.json, timeseries.csv, error_depth.png and paths.png (created if needed)", "DIR"},
                {"json", false, false, "print one JSON object"}};
   c.run = [](const ParsedArgs& args) {
     const std::string name = args.value("scenario").value_or("paper");
@@ -102,6 +103,14 @@ Command insertCommand() {
       if (!writeTimeSeries(*r, std::filesystem::path(*out) / "timeseries.csv")) {
         std::cerr << "needlesteer-cli: insert: cannot write timeseries.csv into '" << *out << "'\n";
         return kExitFailure;
+      }
+      const std::filesystem::path dir(*out);
+      if (auto st = io::writePlotPng(io::errorDepthFigure(*r), (dir / "error_depth.png").string()); !st) {
+        return commandFailure("insert", st.error());
+      }
+      if (auto st = io::writePlotPng(io::pathsFigure(io::pathsPlotData(*r, *scenario)), (dir / "paths.png").string());
+          !st) {
+        return commandFailure("insert", st.error());
       }
     }
     if (args.has("json")) {

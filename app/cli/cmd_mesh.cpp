@@ -1,4 +1,5 @@
-// needlesteer-cli mesh PATH --out DIR: segment a CT of the phantom and mesh it into the FE model.
+// needlesteer-cli mesh PATH --out DIR: segment a CT of the phantom and mesh it into the FE model; or mesh a
+// label image that `segment` wrote (labels.nrrd, with geometry.json beside it) without segmenting again.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +9,7 @@
 
 #include "command.hpp"
 #include "needlesteer/io/image_import.hpp"
+#include "needlesteer/io/label_image_file.hpp"
 #include "needlesteer/io/meshing.hpp"
 #include "needlesteer/io/scene_file.hpp"
 #include "needlesteer/io/segmentation.hpp"
@@ -35,7 +37,7 @@ nlohmann::json qualityJson(const io::MeshQuality& q) {
 Command meshCommand() {
   Command c;
   c.name = "mesh";
-  c.summary = "segment a CT of the phantom and mesh it: tetrahedra (CGAL or box), surface, markers and trajectory";
+  c.summary = "segment a CT of the phantom (or read segment's labels.nrrd) and mesh it: tetrahedra, surface, markers, trajectory";
   c.usage = "PATH";
   c.options = {{"out", true, false, "the folder to write mesh.vtu, surface.stl/.vtp and handover.json into", "DIR"},
                {"target-tets", true, false, "element count to aim at, 2500 … 50000 (default 10000)", "N"},
@@ -71,19 +73,57 @@ Command meshCommand() {
     if (!volume) return commandFailure("mesh", volume.error());
     const double tImport = since(t0);
     t0 = std::chrono::steady_clock::now();
-    auto seg = io::segment(*volume);
-    if (!seg) return commandFailure("mesh", path + ": " + seg.error());
+    // A label image is meshed as it is, with the markers and centerline of the geometry.json beside it.
+    io::LabelImage labels;
+    std::array<double, 3> boundsMin{}, boundsMax{};
+    std::vector<std::array<double, 3>> markers, centerline;
+    std::vector<std::string> warnings;
+    std::string geometryPath;
+    const bool fromLabels = io::isLabelVolume(*volume);
+    if (fromLabels) {
+      auto li = io::labelImageFromVolume(*volume);
+      if (!li) return commandFailure("mesh", path + ": " + li.error());
+      labels = std::move(li).value();
+      const std::filesystem::path geometry = std::filesystem::path(path).parent_path() / "geometry.json";
+      std::error_code gec;
+      if (std::filesystem::is_regular_file(geometry, gec)) {
+        geometryPath = geometry.string();
+        auto g = io::readSegmentationGeometry(geometryPath);
+        if (!g) return commandFailure("mesh", g.error());
+        boundsMin = g->foamBoundsMin;
+        boundsMax = g->foamBoundsMax;
+        markers = std::move(g->markers);
+        centerline = std::move(g->centerline);
+      } else {
+        auto b = io::tissueBounds(labels);
+        if (!b) return commandFailure("mesh", path + ": " + b.error());
+        boundsMin = (*b)[0];
+        boundsMax = (*b)[1];
+        warnings.push_back("no geometry.json beside the label image: no markers or trajectory to bind");
+      }
+    } else {
+      auto seg = io::segment(*volume);
+      if (!seg) return commandFailure("mesh", path + ": " + seg.error());
+      labels = std::move(seg->labels);
+      boundsMin = seg->foam.boundsMin;
+      boundsMax = seg->foam.boundsMax;
+      for (const auto& m : seg->markers) markers.push_back(m.centroid);
+      centerline = std::move(seg->centerline);
+      warnings = std::move(seg->warnings);
+    }
     const double tSegment = since(t0);
     t0 = std::chrono::steady_clock::now();
     engine::TetMesh mesh;
     nlohmann::json j;
+    j["input"] = fromLabels ? "labels" : "ct";
+    if (fromLabels) j["geometry"] = geometryPath;
     if (box) {
-      auto m = io::boxTetMesh(seg->foam.boundsMin, seg->foam.boundsMax);
+      auto m = io::boxTetMesh(boundsMin, boundsMax);
       if (!m) return commandFailure("mesh", m.error());
       mesh = std::move(m).value();
       j["mesher"] = "box";
     } else {
-      auto m = io::meshLabelImage(seg->labels, meshing);
+      auto m = io::meshLabelImage(labels, meshing);
       if (!m) return commandFailure("mesh", path + ": " + m.error());
       mesh = std::move(m->mesh);
       j["mesher"] = "cgal";
@@ -95,12 +135,10 @@ Command meshCommand() {
     t0 = std::chrono::steady_clock::now();
     io::SurfaceOptions surfaceOptions;
     surfaceOptions.targetReduction = 0.9;  // a 0.5 mm CT gives ~10⁵ triangles before decimation
-    auto surface = io::extractSurface(seg->labels, surfaceOptions);
+    auto surface = io::extractSurface(labels, surfaceOptions);
     if (!surface) return commandFailure("mesh", path + ": " + surface.error());
     const double tSurface = since(t0);
-    std::vector<std::array<double, 3>> markers;
-    for (const auto& m : seg->markers) markers.push_back(m.centroid);
-    const io::MeshHandOver h = io::bindToMesh(mesh, markers, seg->centerline);
+    const io::MeshHandOver h = io::bindToMesh(mesh, markers, centerline);
 
     std::error_code ec;
     std::filesystem::create_directories(*out, ec);
@@ -141,12 +179,15 @@ Command meshCommand() {
     j["markers_bound"] = h.markers.size();
     j["trajectory_embedded"] = h.trajectory.size();
     j["trajectory_outside"] = h.trajectoryOutside;
+    j["trajectory_snapped"] = h.trajectorySnapped;
     j["files"] = {{"mesh", vtu}, {"surface_stl", stl}, {"surface_vtp", vtp}, {"handover", hand}};
     j["timings_s"] = {{"import", tImport}, {"segment", tSegment}, {"tetrahedra", tTets}, {"surface", tSurface}};
+    j["warnings"] = warnings;
     if (args.has("json")) {
       std::cout << j.dump(2) << '\n';
     } else {
-      std::cout << "Meshed " << path << " (" << j["mesher"].get<std::string>() << "):\n"
+      std::cout << "Meshed " << path << " (" << j["mesher"].get<std::string>()
+                << (fromLabels ? ", from the label image" : ", segmented") << "):\n"
                 << "  tetrahedra   " << mesh.tetCount() << " on " << mesh.nodeCount() << " nodes, "
                 << q.totalVolume * 1e9 << " mm³\n"
                 << "  dihedral     " << q.minDihedralDeg << " … " << q.maxDihedralDeg << "°\n"
@@ -157,6 +198,7 @@ Command meshCommand() {
                 << "  trajectory   " << h.trajectory.size() << " points embedded, " << h.trajectoryOutside
                 << " outside\n"
                 << "  files        " << vtu << ", " << stl << ", " << vtp << ", " << hand << '\n';
+      for (const auto& w : warnings) std::cout << "  warning: " << w << '\n';
     }
     return kExitOk;
   };

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "command.hpp"
+#include "needlesteer/io/closed_loop_plots.hpp"
 #include "needlesteer/io/scenario_file.hpp"
 
 namespace needlesteer::cli {
@@ -42,7 +43,7 @@ Command sweepCommand() {
   c.options = {{"scenario", true, false, "'paper' (built in) or a scenario file (docs/scenario-format.md)", "NAME|FILE"},
                {"param", true, false, "controller parameter to vary, a scenario key, e.g. mu_n, tissue.E, d_n", "NAME"},
                {"values", true, false, "comma-separated values, e.g. 0,0.3,0.6,1.0", "V1,V2,..."},
-               {"out", true, false, "folder for sweep.csv and sweep.json (created if needed)", "DIR"},
+               {"out", true, false, "folder for sweep.csv, sweep.json and sweep.png (created if needed)", "DIR"},
                {"max-commands", true, false, "limit each run to N commands (default: the scenario's)", "N"},
                {"json", false, false, "print one JSON object instead of the table"}};
   c.run = [](const ParsedArgs& args) {
@@ -147,6 +148,27 @@ Command sweepCommand() {
         csv << line << '"' << msg << '"' << '\n';
       }
       j["runs"].push_back(e);
+    }
+    // The plot needs numeric values; a non-numeric parameter (solver.tissue) gets the table only.
+    std::vector<io::SweepPoint> points;
+    bool numeric = true;
+    for (const auto& run : runs) {
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(run.value, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != run.value.size()) numeric = false;
+      if (run.ok && used != 0) points.push_back({v, run.report.meanError, run.report.maxError, run.report.status});
+    }
+    const std::string png = (std::filesystem::path(*out) / "sweep.png").string();
+    if (numeric) {
+      if (auto st = io::writePlotPng(io::sweepFigure(*param, points), png); !st) return commandFailure("sweep", st.error());
+      j["plot"] = png;
+    } else {
+      j["plot"] = nullptr;
     }
     std::ofstream js(std::filesystem::path(*out) / "sweep.json");
     js << j.dump(2) << '\n';

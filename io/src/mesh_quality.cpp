@@ -89,6 +89,13 @@ MeshHandOver bindToMesh(const engine::TetMesh& mesh, const std::vector<std::arra
       h.trajectory.push_back(*e);
     } else if (auto e2 = engine::locatePoint(mesh.tets, x, p, 1e-3)) {
       h.trajectory.push_back(*e2);
+    } else if (auto sp = engine::closestSurfacePoint(surface, x, p); sp && sp->distance <= kSurfaceSnapMm * kMmToM) {
+      if (auto e3 = engine::locatePoint(mesh.tets, x, sp->point, 1e-6)) {
+        h.trajectory.push_back(*e3);
+        ++h.trajectorySnapped;
+      } else {
+        ++h.trajectoryOutside;
+      }
     } else {
       ++h.trajectoryOutside;
     }

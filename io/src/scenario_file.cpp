@@ -1,5 +1,6 @@
 #include "needlesteer/io/scenario_file.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -42,6 +43,48 @@ engine::Result<std::string> toText(const json& v, const std::string& key) {
   return makeError(key + ": unexpected value " + v.dump());
 }
 
+// The JSON type each key needs (a string "1300" for tissue.E is a mistake in a file, not a number).
+enum class Kind { number, string, boolean, array };
+
+Kind kindOf(const std::string& fullKey) {
+  std::string key = fullKey;
+  for (const char* side : {"plant.", "controller."}) {
+    if (key.rfind(side, 0) == 0) key = key.substr(std::string(side).size());
+  }
+  if (key == "name" || key == "solver.tissue" || key == "loop") return Kind::string;
+  if (key == "markers.hold") return Kind::boolean;
+  if (key == "tissue.cells" || key == "trajectory.points" || key == "trajectory.paper") return Kind::array;
+  return Kind::number;
+}
+
+engine::Status checkKind(const json& v, const std::string& key, const std::string& name) {
+  static const char* names[] = {"a number", "a string", "true or false", "an array"};
+  const Kind k = kindOf(key);
+  const bool ok = (k == Kind::number && v.is_number()) || (k == Kind::string && v.is_string()) ||
+                  (k == Kind::boolean && v.is_boolean()) || (k == Kind::array && v.is_array());
+  if (ok) return {};
+  return makeError(name + ": " + key + ": expected " + names[static_cast<int>(k)] + ", got " + v.dump());
+}
+
+// "model" holds the keys of one simulation only (applied to both); scenario keys there are mistakes.
+engine::Status checkModelKeys(const json& obj, const std::string& prefix, const std::string& name) {
+  static const char* keys[] = {"tissue.E", "tissue.nu", "tissue.cells", "solver.tissue", "mu_n", "d_n",
+                               "needle.E", "markers.noise", "markers.latency", "markers.seed", "markers.hold"};
+  for (const auto& [k, v] : obj.items()) {
+    const std::string key = prefix.empty() ? k : prefix + "." + k;
+    if (v.is_object()) {
+      if (engine::Status st = checkModelKeys(v, key, name); !st) return st;
+      continue;
+    }
+    if (std::find(std::begin(keys), std::end(keys), key) == std::end(keys)) {
+      std::string list;
+      for (const char* m : keys) list += (list.empty() ? "" : ", ") + std::string(m);
+      return makeError(name + ": model." + key + ": not a model key (model keys: " + list + ")");
+    }
+  }
+  return {};
+}
+
 engine::Status apply(const json& obj, const std::string& prefix, engine::Scenario& s, const std::string& name) {
   for (const auto& [k, v] : obj.items()) {
     const std::string key = prefix.empty() ? k : prefix + "." + k;
@@ -61,6 +104,7 @@ engine::Status apply(const json& obj, const std::string& prefix, engine::Scenari
     } else if (key == "obstacle" && v.is_null()) {
       text = "none";
     } else {
+      if (engine::Status st = checkKind(v, key, name); !st) return st;
       auto t = toText(v, key);
       if (!t) return makeError(name + ": " + t.error());
       text = *t;
@@ -83,6 +127,7 @@ engine::Result<engine::Scenario> parseScenarioJson(const std::string& text, cons
   engine::Scenario s = engine::paperScenario();
   if (j.contains("model")) {
     if (!j["model"].is_object()) return makeError(name + ": model must be an object");
+    if (engine::Status st = checkModelKeys(j["model"], "", name); !st) return makeError(st.error());
     if (engine::Status st = apply(j["model"], "", s, name); !st) return makeError(st.error());
   }
   json rest = j;

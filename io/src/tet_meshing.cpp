@@ -6,9 +6,12 @@
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/Random.h>
+#include <CGAL/exude_mesh_3.h>
 #include <CGAL/make_mesh_3.h>
+#include <CGAL/perturb_mesh_3.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -73,6 +76,38 @@ Crop crop(const LabelImage& im) {
         c.labels[d] = tissueLabel(im.labels[s]);
       }
   return c;
+}
+
+// A rough vertex count of a Mesh_3 mesh with this cell size, for progress only: the element count of the
+// cell-size estimate below, ~5.5 tetrahedra per vertex in a Delaunay mesh.
+double expectedVertices(double tissueVolume, double cellSize) {
+  const double a = cellSize / 1.35 * 4.0 / std::sqrt(6.0);
+  return std::max(100.0, tissueVolume / (a * a * a / (6.0 * std::sqrt(2.0))) / 5.5);
+}
+
+// What make_mesh_3 does (CGAL 5.5, make_mesh_3.h and refine_mesh_3.h: initial points of the domain,
+// Mesher_3 refinement, then perturbation and exudation each limited to the refinement's time), with the
+// refinement run one vertex insertion at a time (Mesher_3::one_step) so that it can report progress and
+// be cancelled inside the pass: `step(vertices)` is called every few hundred insertions and returns false
+// to stop. Returns false when stopped.
+template <typename Step>
+bool refine(C3t3& c3t3, const Domain& domain, const Criteria& criteria, Step&& step) {
+  CGAL::Mesh_3::internal::init_c3t3(c3t3, domain, criteria, -1);
+  c3t3.clear_cells_and_facets_from_c3t3();
+  const auto t0 = std::chrono::steady_clock::now();
+  CGAL::Mesh_3::Mesher_3<C3t3, Criteria, Domain> mesher(c3t3, domain, criteria);
+  mesher.initialize();
+  for (long n = 0; !mesher.is_algorithm_done(); ++n) {
+    if (n % 256 == 0 && !step(c3t3.triangulation().number_of_vertices())) return false;
+    mesher.one_step();
+  }
+  c3t3.clear_manifold_info();
+  const double refineSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!step(c3t3.triangulation().number_of_vertices())) return false;
+  namespace p = CGAL::parameters;
+  CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = refineSeconds);
+  CGAL::exude_mesh_3(c3t3, p::time_limit = refineSeconds);
+  return true;
 }
 
 engine::TetMesh extract(const C3t3& c3t3, const LabelImage& im, const Crop& c) {
@@ -143,14 +178,28 @@ engine::Result<TetMeshingResult> meshLabelImage(const LabelImage& im, const TetM
     cellSize = 1.35 * a * std::sqrt(6.0) / 4.0;
   }
   const double minSpacing = std::min({im.spacing[0], im.spacing[1], im.spacing[2]});
-  for (int pass = 0; pass < 2; ++pass) {
-    if (o.cancel && o.cancel->load()) return engine::makeError("meshing cancelled");
+  const int maxPasses = o.cellSize > 0.0 || !o.retryTowardsTarget ? 1 : 2;
+  double reported = 0.0;
+  const auto cancelled = [&](double fraction) {
+    if (o.cancel && o.cancel->load()) return true;
+    reported = std::max(reported, std::min(1.0, fraction));  // non-decreasing, as ProgressCallback promises
+    return o.progress && !o.progress(reported);
+  };
+  for (int pass = 0; pass < maxPasses; ++pass) {
+    if (cancelled(double(pass) / maxPasses)) return engine::makeError("meshing cancelled");
     namespace p = CGAL::parameters;
     const double facetDistance = o.facetDistance > 0 ? o.facetDistance : std::max(0.5 * minSpacing, cellSize / 5);
     const Criteria criteria(p::facet_angle = o.facetAngle, p::facet_size = o.facetSize > 0 ? o.facetSize : cellSize,
                             p::facet_distance = facetDistance,
                             p::cell_radius_edge_ratio = o.radiusEdgeRatio, p::cell_size = cellSize);
-    const C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria);
+    const double expected = expectedVertices(tissueVolume, cellSize);
+    C3t3 c3t3;
+    // The refinement takes ~90 % of a pass; the optimisation after it is bounded by the refinement's time.
+    const bool done = refine(c3t3, domain, criteria, [&](std::size_t vertices) {
+      const double within = 0.9 * std::min(1.0, double(vertices) / expected);
+      return !cancelled((pass + within) / maxPasses);
+    });
+    if (!done) return engine::makeError("meshing cancelled");
     result.mesh = extract(c3t3, im, c);
     result.cellSize = cellSize;
     result.passes = pass + 1;
@@ -162,6 +211,7 @@ engine::Result<TetMeshingResult> meshLabelImage(const LabelImage& im, const TetM
   }
   if (auto st = result.mesh.validate(); !st) return engine::makeError("the tetrahedral mesh is invalid: " + st.error());
   result.quality = meshQuality(result.mesh);
+  if (o.progress) o.progress(1.0);  // done: the answer no longer matters
   return result;
 }
 

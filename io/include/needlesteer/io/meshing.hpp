@@ -47,7 +47,12 @@ struct TetMeshingOptions {
   double facetAngle = 25.0;      // degrees, lower bound on the surface facets' angles
   double radiusEdgeRatio = 2.5;  // upper bound on circumradius / shortest edge (≥ 2 for termination)
   bool retryTowardsTarget = true;  // mesh again once, rescaled, when the count is off by more than 30 %
-  const std::atomic<bool>* cancel = nullptr;  // checked between the meshing passes
+  // Checked every few hundred vertex insertions of the refinement, and between the steps around it; the
+  // optimisation after the refinement (CGAL's perturbation and exudation) cannot be interrupted but is
+  // limited to the refinement's time. Cancelling gives the error "meshing cancelled".
+  const std::atomic<bool>* cancel = nullptr;
+  // Fraction done over all passes (non-decreasing, 1 at the end); returning false cancels.
+  ProgressCallback progress;
 };
 
 struct MeshQuality {
@@ -89,7 +94,13 @@ struct MeshHandOver {
   std::vector<engine::SurfacePoint> markers;        // each marker's closest point of the mesh's surface
   std::vector<engine::EmbeddedPoint> trajectory;    // the centerline points inside the mesh, in order
   int trajectoryOutside = 0;                        // centerline points no tetrahedron holds
+  int trajectorySnapped = 0;  // points just outside (≤ kSurfaceSnapMm), bound at their closest surface point
 };
+
+// A mesher approximates the segmented surface: CGAL's facets may lie a fraction of a voxel inside it, so
+// the entry point of a trajectory that starts on the foam's surface can fall just outside the mesh. Points
+// within this distance (half a voxel of the demo CT) are bound at the closest surface point.
+inline constexpr double kSurfaceSnapMm = 0.25;
 
 // Markers and centerline in mm (LPS), bound to the mesh (metres).
 MeshHandOver bindToMesh(const engine::TetMesh& mesh, const std::vector<std::array<double, 3>>& markersMm,

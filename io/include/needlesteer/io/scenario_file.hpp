@@ -2,7 +2,8 @@
 // Scenario files (docs/scenario-format.md): the closed loop of engine/closed_loop.hpp as JSON, SI units.
 // The file is flattened to the dotted keys of engine::applyOverride, applied to the built-in scenario
 // `paper` ("model" first, to both simulations, then "plant" and "controller"), so every key of the
-// command line's --plant/--controller is a path in the file and unknown keys are errors.
+// command line's --plant/--controller is a path in the file and unknown keys are errors. Each key needs
+// its JSON type (a number for tissue.E, not the string "1300"), and "model" takes model keys only.
 #include <string>
 
 #include "needlesteer/engine/closed_loop.hpp"

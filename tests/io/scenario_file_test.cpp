@@ -1,0 +1,217 @@
+// Scenario files (docs/scenario-format.md): every value of a file lands in its field (SI units), the dotted
+// keys the issue requires (tissue.E, tissue.nu, mu_n, d_n, needle.E, markers.noise) change exactly their
+// field on the side they name, and unknown keys, wrong JSON types, out-of-range values and bad JSON are
+// errors naming the file and the key.
+#include "needlesteer/io/scenario_file.hpp"
+
+#include "temp_dir.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <functional>
+
+using namespace needlesteer;
+using namespace needlesteer::io;
+
+namespace {
+
+const std::string kData = NEEDLESTEER_TEST_DATA_DIR "/scenarios/";
+
+std::string writeFile(const test::TempDir& dir, const std::string& name, const std::string& text) {
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+void expectError(const std::string& json, const std::vector<std::string>& parts) {
+  auto r = parseScenarioJson(json, "my_scenario.json");
+  ASSERT_FALSE(r.ok()) << json;
+  EXPECT_NE(r.error().find("my_scenario.json"), std::string::npos) << r.error();
+  for (const auto& p : parts) EXPECT_NE(r.error().find(p), std::string::npos) << "'" << p << "' not in: " << r.error();
+}
+
+struct RequiredKey {
+  std::string key;
+  std::string json;   // the value as JSON and as the command line's text
+  double expected;
+  std::function<double(const engine::ModelParameters&)> field;
+};
+
+// The issue's required keys with a value different from the paper's default.
+std::vector<RequiredKey> requiredKeys() {
+  return {{"tissue.E", "1040", 1040.0, [](const engine::ModelParameters& m) { return m.tissueE; }},
+          {"tissue.nu", "0.3", 0.3, [](const engine::ModelParameters& m) { return m.tissueNu; }},
+          {"mu_n", "0.4", 0.4, [](const engine::ModelParameters& m) { return m.muN; }},
+          {"d_n", "0.02", 0.02, [](const engine::ModelParameters& m) { return m.dN; }},
+          {"needle.E", "5e10", 5e10, [](const engine::ModelParameters& m) { return m.needleE; }},
+          {"markers.noise", "0.0001", 1e-4, [](const engine::ModelParameters& m) { return m.markerNoise; }}};
+}
+
+// {"a": {"b": V}} for the dotted key "a.b".
+std::string nested(const std::string& key, const std::string& value) {
+  std::string open, close;
+  std::size_t start = 0;
+  for (std::size_t dot = key.find('.'); ; dot = key.find('.', start)) {
+    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    open += "{\"" + part + "\": ";
+    close += "}";
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return open + value + close;
+}
+
+}  // namespace
+
+TEST(ScenarioFile, EveryValueOfAFileLandsInItsField) {
+  test::TempDir dir("scenario_full");
+  const std::string path = writeFile(dir, "full.json", R"({
+    "name": "full",
+    "model": {"mu_n": 0.3, "d_n": 0.01},
+    "plant": {"tissue": {"E": 1500, "nu": 0.42, "cells": [12, 4, 2]}, "needle": {"E": 1.9e11},
+              "markers": {"noise": 5e-5, "latency": 2, "seed": 9, "hold": false}},
+    "controller": {"tissue": {"E": 1200}, "solver": {"tissue": "exact"}, "eta": 0.5, "max_speed": 0.01},
+    "trajectory": {"points": [[0.001, 0.03, 0.005], [0.04, 0.032, 0.005], [0.07, 0.036, 0.004]]},
+    "obstacle": {"center": [0.05, 0.02, 0.005], "radius": 0.002},
+    "max_commands": 700
+  })");
+  auto r = readScenarioFile(path);
+  ASSERT_TRUE(r.ok()) << r.error();
+  const engine::Scenario& s = *r;
+  EXPECT_EQ(s.name, "full");
+  // "model" applies to both simulations.
+  EXPECT_DOUBLE_EQ(s.plant.muN, 0.3);
+  EXPECT_DOUBLE_EQ(s.controller.muN, 0.3);
+  EXPECT_DOUBLE_EQ(s.plant.dN, 0.01);
+  EXPECT_DOUBLE_EQ(s.controller.dN, 0.01);
+  EXPECT_DOUBLE_EQ(s.plant.tissueE, 1500);
+  EXPECT_DOUBLE_EQ(s.plant.tissueNu, 0.42);
+  EXPECT_EQ(s.plant.cells, (std::array<int, 3>{12, 4, 2}));
+  EXPECT_DOUBLE_EQ(s.plant.needleE, 1.9e11);
+  EXPECT_DOUBLE_EQ(s.plant.markerNoise, 5e-5);
+  EXPECT_EQ(s.plant.markerLatency, 2);
+  EXPECT_EQ(s.plant.markerSeed, 9u);
+  EXPECT_FALSE(s.plant.holdMarkers);
+  EXPECT_DOUBLE_EQ(s.controller.tissueE, 1200);
+  EXPECT_EQ(s.controller.solver, engine::TissueSolverMode::exact);
+  EXPECT_EQ(s.plant.solver, engine::TissueSolverMode::warped);  // the paper's, untouched
+  EXPECT_DOUBLE_EQ(s.controller.tissueNu, 0.45);
+  EXPECT_DOUBLE_EQ(s.eta, 0.5);
+  EXPECT_DOUBLE_EQ(s.maxSpeed, 0.01);
+  ASSERT_EQ(s.trajectory.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.trajectory[1].y(), 0.032);
+  EXPECT_DOUBLE_EQ(s.trajectory[2].z(), 0.004);
+  EXPECT_TRUE(s.hasObstacle);
+  EXPECT_DOUBLE_EQ(s.obstacle.center.x(), 0.05);
+  EXPECT_DOUBLE_EQ(s.obstacle.radius, 0.002);
+  EXPECT_EQ(s.maxCommands, 700);
+
+  auto none = parseScenarioJson(R"({"obstacle": null})", "none.json");
+  ASSERT_TRUE(none.ok()) << none.error();
+  EXPECT_FALSE(none->hasObstacle);
+}
+
+TEST(ScenarioFile, ProjectFileAndThePaperDefaults) {
+  auto r = loadScenario(kData + "softer_controller.json");
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r->name, "softer-controller");
+  EXPECT_DOUBLE_EQ(r->plant.tissueE, 1300);
+  EXPECT_DOUBLE_EQ(r->controller.tissueE, 1040);
+  // Everything else is the paper's (§VI-A, docs/scenario-format.md).
+  auto paper = loadScenario("paper");
+  ASSERT_TRUE(paper.ok());
+  EXPECT_DOUBLE_EQ(paper->plant.tissueE, 1300);
+  EXPECT_DOUBLE_EQ(paper->plant.tissueNu, 0.45);
+  EXPECT_DOUBLE_EQ(paper->plant.muN, 0.1);
+  EXPECT_DOUBLE_EQ(paper->plant.dN, 0.007);
+  EXPECT_DOUBLE_EQ(paper->plant.needleE, 200e9);
+  EXPECT_EQ(paper->plant.cells, (std::array<int, 3>{24, 6, 3}));
+  EXPECT_EQ(r->trajectory.size(), paper->trajectory.size());
+  EXPECT_DOUBLE_EQ(r->controller.muN, paper->controller.muN);
+}
+
+TEST(ScenarioFile, RequiredKeysChangeTheirFieldOnTheirSideOnly) {
+  const engine::Scenario paper = engine::paperScenario();
+  for (const auto& k : requiredKeys()) {
+    ASSERT_NE(k.field(paper.controller), k.expected) << k.key << ": pick a value other than the default";
+    for (const std::string side : {"plant", "controller"}) {
+      const std::string other = side == "plant" ? "controller" : "plant";
+      // As a file ...
+      auto r = parseScenarioJson(nested(side + "." + k.key, k.json), "required.json");
+      ASSERT_TRUE(r.ok()) << k.key << ": " << r.error();
+      const auto& mine = side == "plant" ? r->plant : r->controller;
+      const auto& theirs = side == "plant" ? r->controller : r->plant;
+      EXPECT_DOUBLE_EQ(k.field(mine), k.expected) << side << "." << k.key;
+      EXPECT_DOUBLE_EQ(k.field(theirs), k.field(paper.plant)) << other << " changed by " << side << "." << k.key;
+      // ... and as the command line's --plant/--controller KEY=VALUE.
+      engine::Scenario s = paper;
+      ASSERT_TRUE(engine::applyOverride(s, side + "." + k.key, k.json).ok()) << k.key;
+      EXPECT_DOUBLE_EQ(k.field(side == "plant" ? s.plant : s.controller), k.expected);
+      EXPECT_DOUBLE_EQ(k.field(side == "plant" ? s.controller : s.plant), k.field(paper.plant));
+    }
+    // In "model", both sides.
+    auto both = parseScenarioJson("{\"model\": " + nested(k.key, k.json) + "}", "model.json");
+    ASSERT_TRUE(both.ok()) << k.key << ": " << both.error();
+    EXPECT_DOUBLE_EQ(k.field(both->plant), k.expected) << k.key;
+    EXPECT_DOUBLE_EQ(k.field(both->controller), k.expected) << k.key;
+  }
+}
+
+TEST(ScenarioFile, UnknownKeysAreNamed) {
+  auto r = loadScenario(kData + "bad_key.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("bad_key.json"), std::string::npos) << r.error();
+  EXPECT_NE(r.error().find("plant.tissue.Young"), std::string::npos) << r.error();
+  expectError(R"({"controller": {"mu": 0.2}})", {"controller.mu"});
+  expectError(R"({"trajectory": {"spline": [1, 2]}})", {"trajectory.spline"});
+  expectError(R"({"model": {"max_commands": 10}})", {"model.max_commands", "not a model key"});
+  expectError(R"({"model": {"tissue": {"G": 10}}})", {"model.tissue.G"});
+  engine::Scenario s = engine::paperScenario();
+  auto st = engine::applyOverride(s, "controller.tissue.Young", "1000");
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().find("controller.tissue.Young"), std::string::npos) << st.error();
+}
+
+TEST(ScenarioFile, WrongTypesAreNamed) {
+  expectError(R"({"plant": {"tissue": {"E": "1300"}}})", {"plant.tissue.E", "expected a number", "\"1300\""});
+  expectError(R"({"controller": {"mu_n": true}})", {"controller.mu_n", "expected a number"});
+  expectError(R"({"plant": {"markers": {"hold": 1}}})", {"plant.markers.hold", "true or false"});
+  expectError(R"({"name": 5})", {"name", "expected a string"});
+  expectError(R"({"plant": {"tissue": {"cells": 24}}})", {"plant.tissue.cells", "expected an array"});
+  expectError(R"({"plant": {"tissue": {"cells": [24, 6]}}})", {"plant.tissue.cells"});
+  expectError(R"({"trajectory": {"points": [["a", 0, 0], [1, 0, 0]]}})", {"trajectory.points"});
+  expectError(R"({"obstacle": {"center": [0.06, 0.03, 0.005]}})", {"obstacle"});
+  expectError(R"({"model": 3})", {"model must be an object"});
+  expectError(R"([1, 2])", {"a JSON object"});
+}
+
+TEST(ScenarioFile, OutOfRangeValuesAreNamed) {
+  expectError(R"({"plant": {"tissue": {"E": -1300}}})", {"plant.tissue.E", "> 0"});
+  expectError(R"({"controller": {"tissue": {"E": 0}}})", {"controller.tissue.E", "> 0"});
+  expectError(R"({"controller": {"tissue": {"nu": 0.5}}})", {"controller.tissue.nu", "0.5"});
+  expectError(R"({"plant": {"tissue": {"nu": 0.7}}})", {"plant.tissue.nu"});
+  expectError(R"({"model": {"mu_n": 1.5}})", {"mu_n", "[0, 1]"});
+  expectError(R"({"plant": {"d_n": 0}})", {"plant.d_n", "> 0"});
+  expectError(R"({"plant": {"needle": {"E": -2e11}}})", {"plant.needle.E", "> 0"});
+  expectError(R"({"plant": {"markers": {"noise": -1e-4}}})", {"plant.markers.noise", ">= 0"});
+  expectError(R"({"max_commands": 0})", {"max_commands"});
+}
+
+TEST(ScenarioFile, BadJsonAndMissingFilesNameTheFile) {
+  test::TempDir dir("scenario_bad");
+  const std::string truncated = writeFile(dir, "truncated.json", "{\"plant\": {\"tissue\": {\"E\": 13");
+  auto r = readScenarioFile(truncated);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find(truncated), std::string::npos) << r.error();
+  EXPECT_NE(r.error().find("malformed JSON"), std::string::npos) << r.error();
+  const std::string empty = writeFile(dir, "empty.json", "");
+  r = readScenarioFile(empty);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find(empty), std::string::npos) << r.error();
+  const std::string missing = (dir / "no_such.json").string();
+  r = loadScenario(missing);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find(missing), std::string::npos) << r.error();
+  EXPECT_NE(r.error().find("cannot open"), std::string::npos) << r.error();
+}
