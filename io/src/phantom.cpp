@@ -24,13 +24,16 @@ constexpr double kFoamWidth = 60.0;
 constexpr double kFoamThickness = 10.0;
 constexpr double kThreadLength = 80.0;  // the paper's insertion depth (§VI-A)
 constexpr double kThreadStep = 0.25;    // mm of arc length between centreline points
-constexpr double kObstacleRadius = 2.5;
+constexpr double kObstacleRadius = 3.0;  // the paper scenario's obstacle
+constexpr double kObstacleAlong = 60.0;  // mm from the entry along the entry direction
 constexpr int kMarkersPerSide = 5;
 
-// The thread: a cubic Bézier in the mid-plane, tangent to x at the entry (the needle enters straight),
-// bending towards +y; x grows monotonically along it (used to find nearby segments quickly).
-const std::array<P3, 4> kThreadControl = {P3{0.0, 30.0, 5.0}, P3{30.0, 30.0, 5.0}, P3{60.0, 45.0, 5.0},
-                                          P3{80.0, 55.0, 5.0}};
+// The thread: the paper scenario's desired path (engine::paperTrajectory), y = 30 + 10 (x/80)² mm in the
+// mid-plane, written exactly as a cubic Bézier (the degree elevation of the quadratic with control points
+// (0,30), (40,30), (80,40)). Tangent to x at the entry (the needle enters straight); x grows monotonically
+// along it (used to find nearby segments quickly). So the demo case plans the insertion the paper runs.
+const std::array<P3, 4> kThreadControl = {P3{0.0, 30.0, 5.0}, P3{80.0 / 3.0, 30.0, 5.0},
+                                          P3{160.0 / 3.0, 100.0 / 3.0, 5.0}, P3{80.0, 40.0, 5.0}};
 
 P3 bezier(double t) {
   const double u = 1.0 - t;
@@ -213,25 +216,15 @@ Phantom makePhantom(const PhantomOptions& options) {
     }
   }
   if (options.obstacle) {
-    // On the straight line from the entry to the end, where the thread is farthest from it.
+    // Straight ahead of the entry, where a needle that does not bend would hit it; the thread passes it
+    // with a clearance of 2.6 mm (the paper scenario's obstacle at (60, 30) mm).
     const P3& a = truth.threadCenterline.front();
-    const P3& b = truth.threadCenterline.back();
-    const double len = distance(a, b);
-    const P3 u{(b[0] - a[0]) / len, (b[1] - a[1]) / len, 0.0};
-    double best = -1.0;
-    P3 foot = a;
-    for (const P3& p : truth.threadCenterline) {
-      const double along = (p[0] - a[0]) * u[0] + (p[1] - a[1]) * u[1];
-      const double off = std::abs(-(p[0] - a[0]) * u[1] + (p[1] - a[1]) * u[0]);
-      if (off > best) {
-        best = off;
-        foot = {a[0] + along * u[0], a[1] + along * u[1], kFoamThickness / 2};
-      }
-    }
+    const P3 foot{a[0] + kObstacleAlong, a[1], kFoamThickness / 2};
     PhantomObstacle ob;
     ob.centre = foot;
     ob.radius = kObstacleRadius;
-    ob.height = kFoamThickness;
+    // 1 mm of foam above and below it, so that the surface marker over it rests on foam, not on rubber.
+    ob.height = kFoamThickness - 2.0;
     ob.hu = options.obstacleHu;
     truth.obstacle = ob;
   }

@@ -99,7 +99,9 @@ TEST(PhantomGeometry, FollowsThePaperSetUp) {
   EXPECT_NEAR(length, 80.0, 0.01);
   EXPECT_DOUBLE_EQ(t.threadDiameter, 0.5);
   const P3& end = t.threadCenterline.back();
-  EXPECT_GT(end[1] - 30.0, 10.0);  // it curves: the end is well off the entry's axis
+  // It is the paper scenario's path y = 30 + 10 (x/80)² mm (closed form), curving off the entry's axis.
+  for (const P3& p : t.threadCenterline) EXPECT_NEAR(p[1], 30.0 + 10.0 * (p[0] / 80.0) * (p[0] / 80.0), 1e-3);
+  EXPECT_GT(end[1] - 30.0, 9.5);
   for (const P3& p : t.threadCenterline) {
     EXPECT_GE(p[0], 0.0);
     EXPECT_LT(p[0], 120.0 - 5);
@@ -118,13 +120,12 @@ TEST(PhantomGeometry, FollowsThePaperSetUp) {
   }
   EXPECT_NEAR(dist(t.markerCentres[0], t.markerCentres[1]), 25.0, 1e-12);
   EXPECT_NEAR(dist(t.markerCentres[0], t.markerCentres[5]), 12.0, 1e-12);
-  // Obstacle: inside the foam, on the straight entry–end line, clear of the thread.
+  // Obstacle: the paper scenario's cylinder of radius 3 mm at (60, 30) mm, straight ahead of the entry, so
+  // that a needle that does not bend would hit it; clear of the thread.
   ASSERT_TRUE(t.obstacle.has_value());
   const PhantomObstacle& ob = *t.obstacle;
-  const P3& a = t.threadCenterline.front();
-  const double ux = (end[0] - a[0]) / dist(a, end);
-  const double uy = (end[1] - a[1]) / dist(a, end);
-  EXPECT_LT(std::abs(-(ob.centre[0] - a[0]) * uy + (ob.centre[1] - a[1]) * ux), 1e-9);
+  EXPECT_EQ(ob.centre, (P3{60, 30, 5}));
+  EXPECT_DOUBLE_EQ(ob.radius, 3.0);
   double clearance = 1e9;
   for (const P3& p : t.threadCenterline) {
     clearance = std::min(
@@ -133,7 +134,7 @@ TEST(PhantomGeometry, FollowsThePaperSetUp) {
   EXPECT_GT(clearance, 1.5);
   EXPECT_GT(ob.centre[0] - ob.radius, 0.0);
   EXPECT_GT(ob.centre[1] - ob.radius, 0.0);
-  EXPECT_DOUBLE_EQ(ob.height, 10.0);
+  EXPECT_DOUBLE_EQ(ob.height, 8.0);
 }
 
 TEST(PhantomValues, RealisticHounsfieldUnitsAndNoise) {
