@@ -22,6 +22,10 @@ needlesteer_gtest(needlesteer_engine_slow_tests slow GLOBS engine/*_slowtest.cpp
 if(NOT NEEDLESTEER_ENGINE_ONLY)
   needlesteer_gtest(needlesteer_io_tests unit GLOBS io/*_test.cpp LIBS needlesteer_io)
   needlesteer_gtest(needlesteer_io_slow_tests slow GLOBS io/*_slowtest.cpp LIBS needlesteer_io)
+  # The robot-sim process test runs the real needlesteer-cli; the OpenIGTLink tests use the library as the
+  # other end of the wire.
+  add_dependencies(needlesteer_io_tests needlesteer-cli)
+  target_link_libraries(needlesteer_io_tests PRIVATE needlesteer::openigtlink)
   add_subdirectory(ui)
   add_subdirectory(app)
 endif()

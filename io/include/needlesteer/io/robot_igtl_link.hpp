@@ -1,0 +1,90 @@
+#pragma once
+// RobotLink over OpenIGTLink, as a client of the robot's server (docs/robot-protocol.md):
+//  - commands: STRING, device "CMD_<id>", text the command (START_UP, START_INSERTION, PAUSE, RESUME,
+//    STOP, EMERGENCY); the robot answers STRING "ACK_<id>" with the same text (PLUS / BRP convention);
+//  - targets: TRANSFORM, device config.targetDevice, mm, stamped with the time the speed clamp used;
+//  - from the robot: TRANSFORM config.poseDevice (its current pose, streamed) and STATUS.
+// A worker thread owns the socket; the watchdog runs on it: no pose for watchdogTimeout while the
+// robot may move (ready, inserting, paused) → fault and a STOP to the robot. A closed link in those
+// states is a fault at once.
+#include <atomic>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "needlesteer/io/igtl_channel.hpp"
+#include "needlesteer/io/robot_link.hpp"
+
+namespace needlesteer::io {
+
+class IgtlRobotLink final : public RobotLink {
+ public:
+  static engine::Result<std::unique_ptr<IgtlRobotLink>> create(const RobotLinkConfig& config);
+  ~IgtlRobotLink() override;
+  IgtlRobotLink(const IgtlRobotLink&) = delete;
+  IgtlRobotLink& operator=(const IgtlRobotLink&) = delete;
+
+  engine::Status request(RobotAction action) override;
+  engine::Status sendTarget(const engine::Pose& target) override;
+  RobotState state() const override { return state_.load(); }
+  std::optional<engine::Pose> lastPose() const override;
+  std::vector<RobotEvent> pollEvents() override;
+
+  struct Counters {
+    std::uint64_t poses = 0, targetsSent = 0, targetsClamped = 0, rejected = 0;
+  };
+  Counters counters() const;
+
+ private:
+  explicit IgtlRobotLink(const RobotLinkConfig& config);
+  struct Request {
+    bool isTarget = false;
+    RobotAction action = RobotAction::connect;
+    engine::Pose target;
+  };
+  struct Pending {
+    RobotAction action;
+    std::string command;
+    double sentAt;
+  };
+
+  void run();
+  void handle(const Request& r);
+  void handleAction(RobotAction a);
+  void handleTarget(const engine::Pose& target);
+  void handleMessage(const IgtlMessage& m);
+  void handleAck(std::uint64_t id, const std::string& text);
+  void linkLost(const std::string& why);
+  void checkTimers();
+  bool sendCommand(RobotAction a, const std::string& command, bool expectAck);
+  void setState(RobotState to, const std::string& why, double latency = 0);
+  void push(RobotEvent e);
+  void fault(const std::string& why, double latency);
+  double lastPoseAge(double now) const;
+
+  const RobotLinkConfig config_;
+  std::atomic<RobotState> state_{RobotState::disconnected};
+  std::atomic<bool> quit_{false};
+
+  mutable std::mutex inboxMutex_;
+  std::deque<Request> inbox_;
+  mutable std::mutex eventsMutex_;
+  std::deque<RobotEvent> events_;
+  mutable std::mutex poseMutex_;
+  std::optional<engine::Pose> lastPose_;
+  Counters counters_;  // under poseMutex_
+
+  // Worker-thread state.
+  std::unique_ptr<IgtlChannel> channel_;
+  std::map<std::uint64_t, Pending> pending_;
+  std::uint64_t nextId_ = 1;
+  double lastPoseAt_ = 0;       // steady clock
+  double watchFrom_ = 0;        // steady clock: when the watched state began
+  engine::Pose lastSent_;       // as the robot reads it (float32 mm)
+  double lastSentStamp_ = 0;    // wire timestamp [s since 1970]
+  std::thread worker_;
+};
+
+}  // namespace needlesteer::io

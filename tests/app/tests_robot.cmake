@@ -1,0 +1,22 @@
+# robot-sim (issue 7): the simulated robot starts on a free port, serves, and exits cleanly after
+# --duration; wrong command lines exit 2 naming the option.
+add_test(NAME cli.robot_sim.duration COMMAND ${_cli} robot-sim --port 0 --duration 0.3)
+set_tests_properties(cli.robot_sim.duration PROPERTIES LABELS unit TIMEOUT 20 PASS_REGULAR_EXPRESSION
+  "robot-sim: listening on 127\\.0\\.0\\.1:[1-9][0-9]* \\(25 mm/s, 100 Hz\\).*robot-sim: stopped after 0\\.[3-9][0-9]* s: 0 poses sent")
+add_test(NAME cli.robot_sim.json COMMAND ${_cli} robot-sim --port 0 --velocity 10 --rate 50 --duration 0.2 --json)
+set_tests_properties(cli.robot_sim.json PROPERTIES LABELS unit TIMEOUT 20 PASS_REGULAR_EXPRESSION
+  "\\(10 mm/s, 50 Hz\\).*\"commands\": \\[\\].*\"phase\": \"IDLE\".*\"port\": [1-9][0-9]*,.*\"targets_received\": 0")
+foreach(_case "no_port|robot-sim|--port P is required"
+              "bad_port|robot-sim;--port;70000|--port needs an integer 0 to 65535, got '70000'"
+              "bad_velocity|robot-sim;--port;0;--velocity;fast|--velocity needs a number > 0, got 'fast'"
+              "zero_velocity|robot-sim;--port;0;--velocity;0|--velocity needs a number > 0"
+              "bad_duration|robot-sim;--port;0;--duration;-1|--duration needs a number >= 0"
+              "bad_rate|robot-sim;--port;0;--rate;5000|rate must be 1 to 1000 Hz")
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _name)
+  list(GET _parts -1 _expect)
+  list(SUBLIST _parts 1 -1 _args)
+  list(POP_BACK _args)
+  needlesteer_cli_exit_test(cli.robot_sim.exit2.${_name} 2 "${_args}")
+  set_tests_properties(cli.robot_sim.exit2.${_name} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${_expect}")
+endforeach()
