@@ -42,5 +42,8 @@ Command meshCommand();
 Command benchCommand();
 Command insertCommand();
 Command sweepCommand();
+Command replayCommand();
+Command calibrateCameraCommand();
+Command robotSimCommand();
 
 }  // namespace needlesteer::cli

@@ -17,7 +17,8 @@ int commandFailure(const std::string& command, const std::string& message) {
 std::vector<Command> allCommands() {
   return {versionCommand(), demoCommand(),    solveCommand(), importCommand(),
           phantomCommand(), segmentCommand(), meshCommand(),
-          benchCommand(),   insertCommand(),  sweepCommand()};
+          benchCommand(),   insertCommand(),  sweepCommand(),
+          replayCommand(),  calibrateCameraCommand(), robotSimCommand()};
 }
 
 }  // namespace needlesteer::cli
