@@ -1,13 +1,30 @@
 #pragma once
-// The 3D view: a VTK render window inside a Qt widget, with the items of the current scene.
+// The 3D view: a VTK render window inside a Qt widget, with the items of the current case.
+// Units: everything is drawn in LPS millimetres, the image frame. Volumes, surfaces, markers, trajectories
+// and the crosshair are given in mm (as io gives them); tetrahedral meshes are given in metres (the
+// engine's SI TetMesh, as io::meshLabelImage returns it) and converted here.
+#include <Eigen/Core>
+#include <QColor>
 #include <QImage>
+#include <QString>
 #include <QWidget>
+#include <map>
+#include <memory>
+#include <vector>
 #include <vtkSmartPointer.h>
 
+#include "needlesteer/engine/tet_mesh.hpp"
+#include "needlesteer/io/meshing.hpp"
+#include "needlesteer/io/volume.hpp"
+
 class QVTKOpenGLNativeWidget;
+class vtkActor;
 class vtkGenericOpenGLRenderWindow;
-class vtkRenderer;
 class vtkOrientationMarkerWidget;
+class vtkProp;
+class vtkRenderer;
+class vtkScalarBarActor;
+class vtkVolume;
 
 namespace needlesteer::ui {
 
@@ -18,17 +35,61 @@ class SceneView : public QWidget {
   ~SceneView() override;
 
   // Shows the foam block (sizes in metres, drawn in millimetres) and a straight needle in front of it.
+  // Clears the case first.
   void showDemoScene();
+
+  // CT volume rendering (vtkSmartVolumeMapper: GPU ray casting where OpenGL allows, Mesa llvmpipe
+  // included; CPU ray casting otherwise) with a CT transfer function: air clear, foam a faint amber,
+  // soft tissue pink, bone and metal white. nullptr removes it. The view keeps the volume alive
+  // (the rendering reads its voxels without copying them).
+  void showVolume(std::shared_ptr<const io::Volume> volume);
+  // A triangle surface (mm). One surface per name: showing a name again replaces it.
+  void showSurface(const io::SurfaceMesh& surface, QColor colour, double opacity,
+                   const QString& name = QStringLiteral("tissue"));
+  void removeSurface(const QString& name);
+  // The tetrahedral mesh (metres), its outer faces with edges. With per-element values (one per tet) the
+  // elements are coloured by a lookup table (red = lowest … green = highest) and a scalar bar titled
+  // `valueName` is shown.
+  void showTetMesh(const engine::TetMesh& mesh, const std::vector<double>* perElementValue = nullptr,
+                   const QString& valueName = tr("min dihedral (°)"));
+  // Markers as 2 mm spheres (mm, LPS).
+  void showMarkers(const std::vector<Eigen::Vector3d>& mm);
+  // The planned path as a tube (mm) and its control points as spheres.
+  void showTrajectory(const std::vector<Eigen::Vector3d>& mm, const std::vector<Eigen::Vector3d>& controlPointsMm);
+  // Three axis-parallel lines through the point (mm), across the volume (or 60 mm without one).
+  void setCrosshair(const Eigen::Vector3d& mm);
+  // Removes everything of the case (volume, surfaces, mesh, markers, trajectory, crosshair, demo items).
+  void clearCase();
   void resetCamera();
   // Renders now and returns the frame exactly as shown (used for screenshots and GUI tests).
   QImage grabFrame();
   vtkRenderer* renderer() const;
+  vtkVolume* volumeProp() const;
+
+  static constexpr double kMarkerRadiusMm = 1.0;
+  static constexpr double kTrajectoryRadiusMm = 0.6;
+  static constexpr double kControlPointRadiusMm = 1.5;
 
  private:
+  void render();
+  void setProp(vtkSmartPointer<vtkProp>& slot, vtkSmartPointer<vtkProp> prop);
+  bool caseEmpty() const;
+
   QVTKOpenGLNativeWidget* vtkWidget_ = nullptr;
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> renderWindow_;
   vtkSmartPointer<vtkRenderer> renderer_;
   vtkSmartPointer<vtkOrientationMarkerWidget> axes_;
+
+  std::shared_ptr<const io::Volume> volumeData_;
+  vtkSmartPointer<vtkVolume> volume_;
+  std::map<QString, vtkSmartPointer<vtkProp>> surfaces_;
+  vtkSmartPointer<vtkProp> tetMesh_;
+  vtkSmartPointer<vtkScalarBarActor> scalarBar_;
+  vtkSmartPointer<vtkProp> markers_;
+  vtkSmartPointer<vtkProp> trajectory_;
+  vtkSmartPointer<vtkProp> controlPoints_;
+  vtkSmartPointer<vtkProp> crosshair_;
+  std::vector<vtkSmartPointer<vtkProp>> demo_;
 };
 
 }  // namespace needlesteer::ui
