@@ -8,7 +8,6 @@
 
 #include "needlesteer/engine/version.hpp"
 #include "needlesteer/ui/main_window.hpp"
-#include "needlesteer/ui/scene_view.hpp"
 #include "needlesteer/ui/translations.hpp"
 
 int main(int argc, char** argv) {
@@ -16,6 +15,8 @@ int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication::setAttribute(Qt::AA_EnableHighDpiScaling);
   QApplication::setAttribute(Qt::AA_UseHighDpiPixmaps);
+  // Fractional scale factors (150 %) as the system sets them, not rounded to 1 or 2.
+  QGuiApplication::setHighDpiScaleFactorRoundingPolicy(Qt::HighDpiScaleFactorRoundingPolicy::PassThrough);
   QApplication app(argc, argv);
   QApplication::setApplicationName(QStringLiteral("NeedleSteer"));
   QApplication::setOrganizationName(QStringLiteral("NeedleSteer"));
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
       QApplication::translate("main", "Planning and guidance of robotic flexible-needle insertion."));
   parser.addHelpOption();
   parser.addVersionOption();
-  QCommandLineOption demo(QStringLiteral("demo"), QApplication::translate("main", "Open the demo case at start."));
+  QCommandLineOption demo(QStringLiteral("demo"), QApplication::translate("main", "Open the demo case at start: the phantom imported, segmented, meshed and planned."));
   QCommandLineOption screenshot(QStringLiteral("screenshot"),
                                 QApplication::translate("main", "Render the window, save it as PNG to <file> and quit."),
                                 QStringLiteral("file"));
@@ -40,10 +41,13 @@ int main(int argc, char** argv) {
   needlesteer::ui::MainWindow window;
   window.show();
   if (parser.isSet(demo) || parser.isSet(screenshot)) window.openDemoCase();
+  else QTimer::singleShot(0, &window, [&window] { window.offerRecovery(); });
   if (parser.isSet(screenshot)) {
     const QString file = parser.value(screenshot);
     int status = 0;
     QTimer::singleShot(300, &window, [&window, &status, file] {
+      window.waitForIdle();  // the demo is imported, segmented, meshed and planned in the background
+      QApplication::processEvents();
       if (!window.grab().save(file, "PNG")) {
         std::fprintf(stderr, "needlesteer: cannot write the screenshot %s\n", qPrintable(file));
         status = 1;

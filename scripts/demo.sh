@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# One command: install what is missing, build the release preset, start the GUI on the demo case.
+# One command: install what is missing, build the release preset, start the GUI on the demo case (the
+# phantom generated, imported, segmented, meshed and planned along its thread: the planning step).
 # Without a display it runs the headless demo through needlesteer-cli instead, and says so.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -1,14 +1,18 @@
 // The French translation is embedded, loaded for a French locale and used by the main window.
 #include <QApplication>
 #include <QMenuBar>
+#include <QPushButton>
 #include <QSurfaceFormat>
 #include <QTest>
 #include <QVTKOpenGLNativeWidget.h>
 
 #include "needlesteer/ui/main_window.hpp"
+#include "needlesteer/ui/plan_panel.hpp"
+#include "needlesteer/ui/segment_panel.hpp"
 #include "needlesteer/ui/translations.hpp"
 
 using needlesteer::ui::MainWindow;
+using needlesteer::ui::Step;
 
 class TranslationTest : public QObject {
   Q_OBJECT
@@ -21,8 +25,15 @@ class TranslationTest : public QObject {
     MainWindow w;
     QStringList menus;
     for (QAction* a : w.menuBar()->actions()) menus << a->text();
-    QCOMPARE(menus, (QStringList{QStringLiteral("&Fichier"), QStringLiteral("&Affichage"), QStringLiteral("&Aide")}));
+    QCOMPARE(menus, (QStringList{QStringLiteral("&Fichier"), QStringLiteral("&Édition"), QStringLiteral("&Affichage"),
+                                 QStringLiteral("&Aide")}));
     QVERIFY(MainWindow::aboutText().contains(QStringLiteral("licence publique générale GNU")));
+    // The workflow's strings: the step a user cannot enter yet says why, in French; the panels too.
+    QCOMPARE(w.stepToolTip(Step::Plan),
+             QStringLiteral("Nécessite un maillage du tissu : maillez d'abord la segmentation (étape 3)."));
+    QCOMPARE(needlesteer::ui::stepTitle(Step::Plan), QStringLiteral("4  Planifier"));
+    QCOMPARE(w.planPanel()->fromThreadButton()->text(), QStringLiteral("Trajectoire issue du fil"));
+    QCOMPARE(w.segmentPanel()->segmentButton()->text(), QStringLiteral("Segmenter la mousse, le fil et les marqueurs"));
   }
 };
 

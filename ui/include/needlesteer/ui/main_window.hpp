@@ -1,35 +1,146 @@
 #pragma once
-// NeedleSteer's main window: menus, toolbar, status bar and the 3D view.
+// NeedleSteer's main window: the planning workflow as steps (Import → Segment → Mesh → Plan → Guide →
+// Replay) on the left, each with its panel; three slice views, the 3D view and the two views resliced
+// along the trajectory on the right; menus, undo/redo, recent files, a progress bar with Cancel for the
+// long work (run on a worker thread), and errors shown inline in the window.
+#include <Eigen/Core>
 #include <QMainWindow>
+#include <QString>
+#include <QTimer>
+#include <array>
+
+#include "needlesteer/ui/workflow_steps.hpp"
 
 class QAction;
+class QLabel;
+class QListWidget;
+class QMenu;
+class QProgressBar;
+class QPushButton;
+class QStackedWidget;
 
 namespace needlesteer::ui {
 
+class CaseDocument;
+class ImportPanel;
+class MeshPanel;
+class PlanPanel;
+class ResliceView;
 class SceneView;
+class SegmentPanel;
+class SliceView;
+class TaskRunner;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
   explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
 
   SceneView* sceneView() const { return sceneView_; }
+  SliceView* sliceView(int i) const { return slices_[static_cast<size_t>(i)]; }  // axial, coronal, sagittal
+  ResliceView* resliceView(int i) const { return reslices_[static_cast<size_t>(i)]; }  // in-plane, needle's eye
+  CaseDocument* document() const { return document_; }
+  TaskRunner* tasks() const { return tasks_; }
+  ImportPanel* importPanel() const { return importPanel_; }
+  SegmentPanel* segmentPanel() const { return segmentPanel_; }
+  MeshPanel* meshPanel() const { return meshPanel_; }
+  PlanPanel* planPanel() const { return planPanel_; }
+  QAction* undoAction() const { return undoAction_; }
+  QAction* redoAction() const { return redoAction_; }
+
+  // The workflow.
+  Step currentStep() const { return currentStep_; }
+  bool goToStep(Step step);  // false (and nothing changes) when the step's inputs are missing
+  bool stepEnabled(Step step) const;
+  QString stepToolTip(Step step) const;
+  // The last error shown in the window (inline), empty when none since the last success.
+  QString lastError() const { return lastError_; }
+  // Blocks, processing events, until the background work (and the demo's chain) is done; for tests.
+  void waitForIdle();
+
   // The text of the About box (also shown by tests, without a modal dialog).
   static QString aboutText();
 
  public slots:
+  // One click: the demo phantom generated, imported, segmented, meshed and planned from its thread.
   void openDemoCase();
+  // The single steps (each runs in the background where it takes time).
+  void importDemoPhantom();
+  void importPath(const QString& path, const QString& seriesUid = {});
+  void scanFolder(const QString& folder);
+  void segmentNow();
+  void meshNow();
+  void planFromThread();
+  void dryRun();
+  bool saveCaseTo(const QString& folder);
+  bool openCaseFrom(const QString& folder);
+  // Offers to restore the autosaved case when the last session ended without saving it.
+  void offerRecovery();
   void showAbout();
 
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
  private:
+  void createViews();
+  void createPanels();
   void createActions();
   void createMenusAndToolbar();
+  void connectDocument();
+  void refreshSteps();
+  void refreshScene();
+  void refreshTrajectory();
+  void showError(const QString& message);
+  void clearError();
+  void addRecentFile(const QString& path);
+  void rebuildRecentMenu();
+  void continueDemo();
+  void previewThresholds();
+  void placePoint(const Eigen::Vector3d& lpsMm);
+  void openImageDialog();
+  void openFolderDialog();
+  void openCaseDialog();
+  bool saveCase();
+  bool saveCaseAs();
+  // Asks to save unsaved changes before they would be replaced; false when the user cancels.
+  bool maybeSave();
+  void findCaseImage();
+  void setLanguage(const QString& code);
+
+  CaseDocument* document_ = nullptr;
+  TaskRunner* tasks_ = nullptr;
+  Step currentStep_ = Step::Import;
+  bool demoChain_ = false;
+  QString lastError_;
 
   SceneView* sceneView_ = nullptr;
+  std::array<SliceView*, 3> slices_{};
+  std::array<ResliceView*, 2> reslices_{};
+  QListWidget* stepList_ = nullptr;
+  QStackedWidget* panels_ = nullptr;
+  QLabel* errorBanner_ = nullptr;
+  ImportPanel* importPanel_ = nullptr;
+  SegmentPanel* segmentPanel_ = nullptr;
+  MeshPanel* meshPanel_ = nullptr;
+  PlanPanel* planPanel_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QPushButton* cancel_ = nullptr;
+  QLabel* hint_ = nullptr;
+  QTimer previewTimer_;
+
   QAction* openDemoAction_ = nullptr;
+  QAction* openImageAction_ = nullptr;
+  QAction* openFolderAction_ = nullptr;
+  QAction* openCaseAction_ = nullptr;
+  QAction* saveAction_ = nullptr;
+  QAction* saveAsAction_ = nullptr;
+  QAction* undoAction_ = nullptr;
+  QAction* redoAction_ = nullptr;
   QAction* resetCameraAction_ = nullptr;
   QAction* quitAction_ = nullptr;
   QAction* aboutAction_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
 };
 
 }  // namespace needlesteer::ui

@@ -1,0 +1,59 @@
+#pragma once
+// Step 4, Plan: the trajectory from the thread's centerline, or control points placed by clicking in the
+// slices, dragged, inserted and deleted; its length, curvature and clearance to the obstacles; the position
+// along it that the resliced views show; and the dry run of the closed loop.
+#include <QWidget>
+
+#include "needlesteer/io/case_file.hpp"
+
+class QLabel;
+class QPushButton;
+class QSlider;
+class QTableWidget;
+
+namespace needlesteer::ui {
+
+class PlanPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit PlanPanel(QWidget* parent = nullptr);
+
+  void showTrajectory(const io::Case& c, const io::TrajectoryMetrics& metrics);
+  void setDryRunResult(const QString& html);
+  int selectedPoint() const;
+  void selectPoint(int index);
+  bool placementMode() const;
+  double arcPosition() const;  // mm from the entry
+
+  QPushButton* fromThreadButton() const { return fromThread_; }
+  QPushButton* placeButton() const { return place_; }
+  QPushButton* deleteButton() const { return delete_; }
+  QPushButton* dryRunButton() const { return dryRun_; }
+  QTableWidget* pointTable() const { return table_; }
+  QLabel* metricsLabel() const { return metrics_; }
+  QLabel* dryRunLabel() const { return dryRunResult_; }
+
+ signals:
+  void fromThreadRequested();
+  void placementToggled(bool on);
+  void deleteRequested(int index);
+  void clearRequested();
+  void selectionChanged(int index);
+  void arcPositionChanged(double mm);
+  void dryRunRequested();
+
+ private:
+  QPushButton* fromThread_ = nullptr;
+  QPushButton* place_ = nullptr;
+  QPushButton* delete_ = nullptr;
+  QPushButton* clear_ = nullptr;
+  QPushButton* dryRun_ = nullptr;
+  QTableWidget* table_ = nullptr;
+  QLabel* metrics_ = nullptr;
+  QLabel* dryRunResult_ = nullptr;
+  QSlider* arc_ = nullptr;
+  QLabel* arcLabel_ = nullptr;
+  double length_ = 0.0;
+};
+
+}  // namespace needlesteer::ui
