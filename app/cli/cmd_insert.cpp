@@ -60,8 +60,8 @@ Command insertCommand() {
   c.name = "insert";
   c.summary = "closed-loop insertion (paper Fig. 11): the inverse controller drives an independent plant simulation";
   c.options = {{"scenario", true, false, "'paper' (built in) or a scenario file (docs/scenario-format.md)", "NAME|FILE"},
-               {"plant", true, true, "set a plant parameter, e.g. tissue.E=1300 (repeatable)", "KEY=VALUE"},
-               {"controller", true, true, "set a controller parameter, e.g. tissue.E=1040 (repeatable)", "KEY=VALUE"},
+               {"plant", true, true, "set a plant parameter, e.g. tissue.E=1300", "KEY=VALUE"},
+               {"controller", true, true, "set a controller parameter, e.g. tissue.E=1040", "KEY=VALUE"},
                {"jacobian", true, false, "constraint (default) or motion", "SPACE"},
                {"out", true, false, "folder for report.json, timeseries.csv, error_depth.png and paths.png (created if needed)", "DIR"},
                {"json", false, false, "print one JSON object"}};

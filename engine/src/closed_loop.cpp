@@ -1,6 +1,7 @@
 #include "needlesteer/engine/closed_loop.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -192,7 +193,7 @@ Status applyOverride(Scenario& s, const std::string& key, const std::string& val
     s.name = value;
     return {};
   }
-  if (key == "loop") {
+  if (key == "loop.mode") {
     if (value == "synchronous") s.loop = LoopMode::synchronous;
     else if (value == "threaded") s.loop = LoopMode::threaded;
     else return badValue(key, value, "must be synchronous or threaded");
@@ -288,6 +289,8 @@ struct Loop {
   std::deque<std::vector<Vec3>> pending;
   ClosedLoopReport rep;
   int inside = 0;
+  ClosedLoopObserver observer;
+  std::atomic<bool> cancelled{false};
 
   explicit Loop(const Scenario& s) : scenario(s), rng(s.plant.markerSeed) {}
 
@@ -370,6 +373,7 @@ struct Loop {
     if (s.robotPeriod > 0) rep.maxRobotSpeed = std::max(rep.maxRobotSpeed, s.robotMove / s.robotPeriod);
     rep.finalDepth = s.depth;
     rep.samples.push_back(s);
+    if (observer && !observer(s)) cancelled = true;
   }
 
   void finish() {
@@ -388,6 +392,8 @@ struct Loop {
     }
     rep.shaftMeanError /= std::max(rep.shaftNodes, 1);
     rep.finite = rep.finite && x.allFinite();
+    for (int j = 0; j < plantTraj->size(); ++j) rep.plantTrajectory.push_back(plantTraj->vertex(j, x));
+    for (int i = 0; i < plant->needle().nodeCount(); ++i) rep.plantShaft.push_back(plant->needle().position(i));
   }
 };
 
@@ -466,12 +472,17 @@ Status runSynchronous(Loop& L) {
     plantPose = tried;
     L.ctlScene->setObservations(L.observe(scenario.plant.markerLatency));
     L.record(s, *ps);
+    if (L.cancelled) break;
   }
   rep.wallSeconds = std::chrono::duration<double>(Clock::now() - wall0).count();
   rep.commands = static_cast<int>(rep.samples.size());
   rep.status = plantFailed.empty() ? toString(status) : "plant_failed";
   if (!plantFailed.empty()) rep.message = plantFailed;
   if (status == ControllerStatus::progressing && rep.message.empty()) rep.message = "max_commands reached";
+  if (L.cancelled) {
+    rep.status = "cancelled";
+    rep.message = "cancelled by the caller";
+  }
   rep.commandsPerSecond = controllerSeconds > 0 ? rep.commands / controllerSeconds : 0.0;
   phases.write(rep);
   return {};
@@ -608,7 +619,7 @@ Status runThreaded(Loop& L) {
   const auto periodTicks = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
   auto next = Clock::now();
   int seenTick = -1;
-  for (int k = 0; k < scenario.maxCommands; ++k) {
+  for (int k = 0; k < scenario.maxCommands && !L.cancelled; ++k) {
     std::this_thread::sleep_until(next);
     next += periodTicks;
     {
@@ -659,6 +670,10 @@ Status runThreaded(Loop& L) {
   rep.status = failure.empty() ? toString(status) : "plant_failed";
   if (!failure.empty()) rep.message = failure;
   if (status == ControllerStatus::progressing && rep.message.empty()) rep.message = "max_commands reached";
+  if (L.cancelled) {
+    rep.status = "cancelled";
+    rep.message = "cancelled by the caller";
+  }
   rep.commandsPerSecond = controllerSeconds > 0 ? commands / controllerSeconds : 0.0;
   phases.write(rep);
   return {};
@@ -667,8 +682,13 @@ Status runThreaded(Loop& L) {
 }  // namespace
 
 Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space) {
+  return runClosedLoop(scenario, space, ClosedLoopObserver{});
+}
+
+Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space, const ClosedLoopObserver& observer) {
   if (Status st = validate(scenario); !st) return makeError(st.error());
   Loop loop(scenario);
+  loop.observer = observer;
   if (Status st = loop.create(space); !st) return makeError(st.error());
   Status st = scenario.loop == LoopMode::threaded ? runThreaded(loop) : runSynchronous(loop);
   if (!st) return makeError(st.error());

@@ -123,6 +123,8 @@ PathsPlotData pathsPlotData(const engine::ClosedLoopReport& r, const engine::Sce
   PathsPlotData d;
   d.restTrajectory = s.trajectory;
   for (const auto& q : r.samples) d.tipPath.push_back(q.plantTip);
+  d.deformedTrajectory = r.plantTrajectory;
+  d.finalShaft = r.plantShaft;
   if (s.hasObstacle) d.obstacle = s.obstacle;
   const engine::SceneDescription scene = engine::sceneDescription(s.plant);
   if (!scene.mesh.nodes.empty()) {

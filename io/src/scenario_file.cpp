@@ -51,7 +51,7 @@ Kind kindOf(const std::string& fullKey) {
   for (const char* side : {"plant.", "controller."}) {
     if (key.rfind(side, 0) == 0) key = key.substr(std::string(side).size());
   }
-  if (key == "name" || key == "solver.tissue" || key == "loop") return Kind::string;
+  if (key == "name" || key == "solver.tissue" || key == "loop.mode") return Kind::string;
   if (key == "markers.hold") return Kind::boolean;
   if (key == "tissue.cells" || key == "trajectory.points" || key == "trajectory.paper") return Kind::array;
   return Kind::number;

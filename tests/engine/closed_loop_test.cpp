@@ -135,7 +135,7 @@ TEST(ClosedLoop, StickyNeedleEndsStuckWithoutNaN) {
 // max ≤ 1.2 mm; the robot never exceeds the 25 mm/s of the scenario, measured on the wall clock.
 TEST(ClosedLoop, ThreadedLoopFollowsWithinThePapersFiguresAndTheVelocityLimit) {
   ne::Scenario s = coarseScenario();
-  ASSERT_TRUE(ne::applyOverride(s, "loop", "threaded").ok());
+  ASSERT_TRUE(ne::applyOverride(s, "loop.mode", "threaded").ok());
   auto r = ne::runClosedLoop(s);
   ASSERT_TRUE(r.ok()) << r.error();
   print("threaded", *r);
@@ -180,13 +180,13 @@ TEST(ClosedLoop, SynchronousLoopIsDeterministic) {
 TEST(Scenario, LoopModeKeys) {
   ne::Scenario s = ne::paperScenario();
   EXPECT_EQ(s.loop, ne::LoopMode::synchronous);
-  ASSERT_TRUE(ne::applyOverride(s, "loop", "threaded").ok());
+  ASSERT_TRUE(ne::applyOverride(s, "loop.mode", "threaded").ok());
   EXPECT_EQ(s.loop, ne::LoopMode::threaded);
   ASSERT_TRUE(ne::applyOverride(s, "loop.robot_ticks", "4").ok());
   EXPECT_EQ(s.robotTicks, 4);
-  auto bad = ne::applyOverride(s, "loop", "async");
+  auto bad = ne::applyOverride(s, "loop.mode", "async");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().find("'loop'"), std::string::npos) << bad.error();
+  EXPECT_NE(bad.error().find("'loop.mode'"), std::string::npos) << bad.error();
   EXPECT_FALSE(ne::applyOverride(s, "loop.robot_ticks", "0").ok());
 }
 
@@ -225,4 +225,27 @@ TEST(ClosedLoop, NoisyMarkersStillFollowWithinThePapersFigures) {
   EXPECT_GT(r->finalDepth, 0.075);
   EXPECT_LE(r->meanError, 0.75e-3);
   EXPECT_LE(r->maxError, 1.2e-3);
+}
+
+// The observer sees every sample the report keeps, in order, and stops the run when it returns false
+// (the GUI's progress bar and Cancel); the report then has the plant's final trajectory and shaft.
+TEST(ClosedLoop, ObserverSeesEverySampleAndCancels) {
+  std::vector<ne::ClosedLoopSample> seen;
+  auto r = ne::runClosedLoop(coarseScenario(), ne::JacobianSpace::constraint, [&](const ne::ClosedLoopSample& s) {
+    seen.push_back(s);
+    return seen.size() < 12;
+  });
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r->status, "cancelled");
+  EXPECT_EQ(r->message, "cancelled by the caller");
+  ASSERT_EQ(seen.size(), 12u);
+  ASSERT_EQ(r->samples.size(), seen.size());
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].command, r->samples[i].command);
+    EXPECT_EQ(seen[i].plantTip, r->samples[i].plantTip);
+  }
+  EXPECT_EQ(static_cast<int>(r->plantTrajectory.size()), static_cast<int>(coarseScenario().trajectory.size()));
+  ASSERT_FALSE(r->plantShaft.empty());
+  // The needle's last node is the tip the last sample measured.
+  EXPECT_EQ(r->plantShaft.back(), r->samples.back().plantTip);
 }

@@ -23,6 +23,7 @@
 #include <QToolBar>
 #include <QUndoStack>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "needlesteer/engine/closed_loop.hpp"
@@ -825,22 +826,30 @@ void MainWindow::dryRun() {
     return;
   }
   planPanel_->setDryRunResult(tr("Running the closed loop…"));
-  progress_->setRange(0, 0);  // runClosedLoop reports no progress and cannot be cancelled
-  tasks_->start(tr("Dry run: closed-loop insertion…"), [this, scenario](const io::ProgressCallback&,
-                                                                        const std::atomic<bool>&) -> TaskRunner::Finish {
-    auto report = engine::runClosedLoop(scenario);
+  double pathLength = 0;  // the rest path: progress is the plant tip's depth along it
+  for (size_t i = 1; i < scenario.trajectory.size(); ++i) pathLength += (scenario.trajectory[i] - scenario.trajectory[i - 1]).norm();
+  tasks_->start(tr("Dry run: closed-loop insertion…"), [this, scenario, pathLength](const io::ProgressCallback& progress,
+                                                                                    const std::atomic<bool>& cancel) -> TaskRunner::Finish {
+    auto report = engine::runClosedLoop(scenario, engine::JacobianSpace::constraint,
+                                        [&](const engine::ClosedLoopSample& s) {
+                                          const double byDepth = pathLength > 0 ? s.depth / pathLength : 0.0;
+                                          const double byCommands = double(s.command + 1) / scenario.maxCommands;
+                                          return progress(std::clamp(std::max(byDepth, byCommands), 0.0, 1.0)) && !cancel;
+                                        });
     if (!report) {
       const QString error = QString::fromStdString(report.error());
       return [this, error] {
-        progress_->setRange(0, 1000);
         planPanel_->setDryRunResult({});
         showError(tr("Dry run failed: %1").arg(error));
       };
     }
     auto r = std::make_shared<engine::ClosedLoopReport>(std::move(report).value());
     return [this, r] {
-      progress_->setRange(0, 1000);
       clearError();
+      if (r->status == "cancelled") {
+        planPanel_->setDryRunResult(tr("Dry run cancelled after %1 commands.").arg(r->commands));
+        return;
+      }
       const bool reached = r->status == "reached";
       planPanel_->setDryRunResult(
           tr("<b>%1</b> after %2 commands. Predicted tip error: mean %3 mm, max %4 mm; depth %5 mm; "
@@ -853,8 +862,6 @@ void MainWindow::dryRun() {
               .arg(r->obstacleClearance * 1e3, 0, 'f', 2));
     };
   });
-  cancel_->setEnabled(false);
-  cancel_->setToolTip(tr("The dry run cannot be cancelled yet"));
 }
 
 // Files ------------------------------------------------------------------------------------------------

@@ -21,6 +21,7 @@
 //
 // Scenario: a plain struct with dotted-key overrides (applyOverride), the engine side of the JSON
 // scenario files of io/scenario_file.hpp (docs/scenario-format.md). SI units throughout.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -65,7 +66,7 @@ struct Scenario {
   double eta = 0.2;              // controller.eta
   double maxSpeed = 0.025;       // controller.max_speed [m/s]
   ModelParameters plant, controller;
-  LoopMode loop = LoopMode::synchronous;  // loop: synchronous | threaded
+  LoopMode loop = LoopMode::synchronous;  // loop.mode: synchronous | threaded
   int robotTicks = 2;            // loop.robot_ticks: robot (and plant) ticks per command period (threaded)
 };
 
@@ -83,7 +84,7 @@ std::vector<Vec3> paperTrajectory(double depth = 0.080, double lateralOffset = 0
 // solver.tissue, mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed, markers.hold) apply to both
 // simulations, or to one with the prefix "plant." or "controller."; scenario keys: name,
 // trajectory.points "x,y,z;x,y,z;...", trajectory.paper "depth,offset", obstacle "x,y,z,r" or "none",
-// max_commands, controller.eta, controller.max_speed, loop (synchronous|threaded), loop.robot_ticks.
+// max_commands, controller.eta, controller.max_speed, loop.mode (synchronous|threaded), loop.robot_ticks.
 // An unknown key or a bad value is an error naming it.
 Status applyOverride(Scenario& scenario, const std::string& key, const std::string& value);
 Status applyOverride(ModelParameters& model, const std::string& key, const std::string& value);
@@ -122,7 +123,7 @@ struct ClosedLoopReport {
   int plantFailures = 0;         // plant steps that failed (rolled back, retried at the next command)
   double commandsPerSecond = 0;  // controller's wall clock only, its first step (setup) excluded
   double setupSeconds = 0;       // the controller's first step: factorisations and cached columns [s]
-  std::string status;            // progressing (max_commands hit), reached, stuck, plant_failed
+  std::string status;            // progressing (max_commands hit), reached, stuck, plant_failed, cancelled
   std::string message;
   JacobianSpace space = JacobianSpace::constraint;
   double fm = 0, cd = 0, cc = 0, sc = 0, total = 0;  // medians per command [ms]
@@ -130,8 +131,16 @@ struct ClosedLoopReport {
   LoopMode loop = LoopMode::synchronous;
   double maxRobotSpeed = 0;     // largest robotMove / robotPeriod over the run [m/s]
   double wallSeconds = 0;       // the whole loop, both threads [s]
+  std::vector<Vec3> plantTrajectory;  // the desired trajectory's vertices in the plant's deformed foam at the end [m]
+  std::vector<Vec3> plantShaft;       // the plant needle's nodes at the end [m]
 };
 
+// Called after every plant step with its ground-truth sample, on the thread that steps the plant (the
+// caller's in synchronous mode, the robot thread in threaded mode): for progress bars and live
+// recording. Returning false cancels the run, which then ends with status "cancelled".
+using ClosedLoopObserver = std::function<bool(const ClosedLoopSample&)>;
+
 Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space = JacobianSpace::constraint);
+Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space, const ClosedLoopObserver& observer);
 
 }  // namespace needlesteer::engine
