@@ -302,87 +302,8 @@
         <translation>Cas de démonstration : mousse 120 × 60 × 10 mm, fil de 80 mm, 25 marqueurs, un obstacle ; trajectoire issue du fil.</translation>
     </message>
     <message>
-        <source>Generating the demo phantom…</source>
-        <translation>Génération du fantôme de démonstration…</translation>
-    </message>
-    <message>
-        <source>Demo phantom</source>
-        <translation>Fantôme de démonstration</translation>
-    </message>
-    <message>
-        <source>&lt;b&gt;Demo phantom&lt;/b&gt;: %1 × %2 × %3 voxels of %4 mm, generated.</source>
-        <translation>&lt;b&gt;Fantôme de démonstration&lt;/b&gt; : %1 × %2 × %3 voxels de %4 mm, généré.</translation>
-    </message>
-    <message>
         <source>Busy: wait for the running task or cancel it.</source>
         <translation>Occupé : attendez la fin de la tâche en cours ou annulez-la.</translation>
-    </message>
-    <message>
-        <source>Importing %1…</source>
-        <translation>Importation de %1…</translation>
-    </message>
-    <message>
-        <source>&lt;b&gt;%1&lt;/b&gt; (%2): %3 × %4 × %5 voxels, spacing %6 × %7 × %8 mm%9</source>
-        <translation>&lt;b&gt;%1&lt;/b&gt; (%2) : %3 × %4 × %5 voxels, espacement %6 × %7 × %8 mm%9</translation>
-    </message>
-    <message>
-        <source>&lt;br&gt;Warnings:&lt;ul&gt;%1&lt;/ul&gt;</source>
-        <translation>&lt;br&gt;Avertissements :&lt;ul&gt;%1&lt;/ul&gt;</translation>
-    </message>
-    <message>
-        <source>Looking for DICOM series in %1…</source>
-        <translation>Recherche des séries DICOM dans %1…</translation>
-    </message>
-    <message>
-        <source>%1: no DICOM image series (%2 files examined, %3 not DICOM).</source>
-        <translation>%1 : aucune série d&apos;images DICOM (%2 fichiers examinés, %3 non DICOM).</translation>
-    </message>
-    <message numerus="yes">
-        <source>%n series found: choose one and import it.</source>
-        <translation>
-            <numerusform>%n série trouvée : choisissez-la et importez-la.</numerusform>
-            <numerusform>%n séries trouvées : choisissez-en une et importez-la.</numerusform>
-        </translation>
-    </message>
-    <message>
-        <source>Segmentation needs the CT image: import one first.</source>
-        <translation>La segmentation a besoin du scanner : importez-en un d&apos;abord.</translation>
-    </message>
-    <message>
-        <source>Segmenting…</source>
-        <translation>Segmentation…</translation>
-    </message>
-    <message>
-        <source>Segmentation failed: %1</source>
-        <translation>La segmentation a échoué : %1</translation>
-    </message>
-    <message>
-        <source>Segmented: %1 markers, thread %2, %3 obstacle(s).</source>
-        <translation>Segmenté : %1 marqueurs, fil %2, %3 obstacle(s).</translation>
-    </message>
-    <message>
-        <source>not found</source>
-        <translation>introuvable</translation>
-    </message>
-    <message>
-        <source>found</source>
-        <translation>trouvé</translation>
-    </message>
-    <message>
-        <source>Meshing needs a segmentation: segment the image first.</source>
-        <translation>Le maillage a besoin d&apos;une segmentation : segmentez d&apos;abord l&apos;image.</translation>
-    </message>
-    <message>
-        <source>Meshing…</source>
-        <translation>Maillage…</translation>
-    </message>
-    <message>
-        <source>Meshing failed: %1</source>
-        <translation>Le maillage a échoué : %1</translation>
-    </message>
-    <message>
-        <source>the labels hold no foam</source>
-        <translation>les étiquettes ne contiennent pas de mousse</translation>
     </message>
     <message>
         <source>No thread was found in the segmentation: place the points by hand.</source>
@@ -391,34 +312,6 @@
     <message>
         <source>Trajectory from the thread</source>
         <translation>Trajectoire issue du fil</translation>
-    </message>
-    <message>
-        <source>Dry run: %1</source>
-        <translation>Essai à blanc : %1</translation>
-    </message>
-    <message>
-        <source>Running the closed loop…</source>
-        <translation>Boucle fermée en cours…</translation>
-    </message>
-    <message>
-        <source>Dry run: closed-loop insertion…</source>
-        <translation>Essai à blanc : insertion en boucle fermée…</translation>
-    </message>
-    <message>
-        <source>Dry run failed: %1</source>
-        <translation>L&apos;essai à blanc a échoué : %1</translation>
-    </message>
-    <message>
-        <source>&lt;b&gt;%1&lt;/b&gt; after %2 commands. Predicted tip error: mean %3 mm, max %4 mm; depth %5 mm; closest approach to the obstacle %6 mm.</source>
-        <translation>&lt;b&gt;%1&lt;/b&gt; après %2 commandes. Erreur prédite de la pointe : moyenne %3 mm, max. %4 mm ; profondeur %5 mm ; plus courte distance à l&apos;obstacle %6 mm.</translation>
-    </message>
-    <message>
-        <source>Target reachable</source>
-        <translation>Cible atteignable</translation>
-    </message>
-    <message>
-        <source>Target not reached (%1)</source>
-        <translation>Cible non atteinte (%1)</translation>
     </message>
     <message>
         <source>The dry run cannot be cancelled yet</source>
@@ -467,22 +360,6 @@
     <message>
         <source>The case was not opened: %1</source>
         <translation>Le cas n&apos;a pas été ouvert : %1</translation>
-    </message>
-    <message>
-        <source>The case&apos;s image %1 was not found: the slice views show the labels only.</source>
-        <translation>L&apos;image du cas %1 est introuvable : les vues en coupe ne montrent que les étiquettes.</translation>
-    </message>
-    <message>
-        <source>Loading the case&apos;s image…</source>
-        <translation>Chargement de l&apos;image du cas…</translation>
-    </message>
-    <message>
-        <source>The case&apos;s image could not be read: %1</source>
-        <translation>L&apos;image du cas n&apos;a pas pu être lue : %1</translation>
-    </message>
-    <message>
-        <source>The image found for this case has another geometry than the one it was planned on; not used.</source>
-        <translation>L&apos;image trouvée pour ce cas n&apos;a pas la géométrie de celle sur laquelle il a été planifié ; elle n&apos;est pas utilisée.</translation>
     </message>
     <message>
         <source>Restore the unsaved case?</source>
@@ -951,6 +828,136 @@
     <message>
         <source>Plan ready: check its clearance, run a dry run, and save the case.</source>
         <translation>Plan prêt : vérifiez sa marge, lancez un essai à blanc et enregistrez le cas.</translation>
+    </message>
+</context>
+<context>
+    <name>needlesteer::ui::WorkflowController</name>
+    <message>
+        <source>Dry run cancelled after %1 commands.</source>
+        <translation>Essai à blanc annulé après %1 commandes.</translation>
+    </message>
+    <message>
+        <source>Generating the demo phantom…</source>
+        <translation>Génération du fantôme de démonstration…</translation>
+    </message>
+    <message>
+        <source>Demo phantom</source>
+        <translation>Fantôme de démonstration</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;Demo phantom&lt;/b&gt;: %1 × %2 × %3 voxels of %4 mm, generated.</source>
+        <translation>&lt;b&gt;Fantôme de démonstration&lt;/b&gt; : %1 × %2 × %3 voxels de %4 mm, généré.</translation>
+    </message>
+    <message>
+        <source>Importing %1…</source>
+        <translation>Importation de %1…</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;%1&lt;/b&gt; (%2): %3 × %4 × %5 voxels, spacing %6 × %7 × %8 mm%9</source>
+        <translation>&lt;b&gt;%1&lt;/b&gt; (%2) : %3 × %4 × %5 voxels, espacement %6 × %7 × %8 mm%9</translation>
+    </message>
+    <message>
+        <source>&lt;br&gt;Warnings:&lt;ul&gt;%1&lt;/ul&gt;</source>
+        <translation>&lt;br&gt;Avertissements :&lt;ul&gt;%1&lt;/ul&gt;</translation>
+    </message>
+    <message>
+        <source>Looking for DICOM series in %1…</source>
+        <translation>Recherche des séries DICOM dans %1…</translation>
+    </message>
+    <message>
+        <source>%1: no DICOM image series (%2 files examined, %3 not DICOM).</source>
+        <translation>%1 : aucune série d&apos;images DICOM (%2 fichiers examinés, %3 non DICOM).</translation>
+    </message>
+    <message numerus="yes">
+        <source>%n series found: choose one and import it.</source>
+        <translation>
+            <numerusform>%n série trouvée : choisissez-la et importez-la.</numerusform>
+            <numerusform>%n séries trouvées : choisissez-en une et importez-la.</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>Segmentation needs the CT image: import one first.</source>
+        <translation>La segmentation a besoin du scanner : importez-en un d&apos;abord.</translation>
+    </message>
+    <message>
+        <source>Segmenting…</source>
+        <translation>Segmentation…</translation>
+    </message>
+    <message>
+        <source>Segmentation failed: %1</source>
+        <translation>La segmentation a échoué : %1</translation>
+    </message>
+    <message>
+        <source>Segmented: %1 markers, thread %2, %3 obstacle(s).</source>
+        <translation>Segmenté : %1 marqueurs, fil %2, %3 obstacle(s).</translation>
+    </message>
+    <message>
+        <source>not found</source>
+        <translation>introuvable</translation>
+    </message>
+    <message>
+        <source>found</source>
+        <translation>trouvé</translation>
+    </message>
+    <message>
+        <source>Meshing needs a segmentation: segment the image first.</source>
+        <translation>Le maillage a besoin d&apos;une segmentation : segmentez d&apos;abord l&apos;image.</translation>
+    </message>
+    <message>
+        <source>Meshing…</source>
+        <translation>Maillage…</translation>
+    </message>
+    <message>
+        <source>Meshing failed: %1</source>
+        <translation>Le maillage a échoué : %1</translation>
+    </message>
+    <message>
+        <source>the labels hold no foam</source>
+        <translation>les étiquettes ne contiennent pas de mousse</translation>
+    </message>
+    <message>
+        <source>Dry run: %1</source>
+        <translation>Essai à blanc : %1</translation>
+    </message>
+    <message>
+        <source>Running the closed loop…</source>
+        <translation>Boucle fermée en cours…</translation>
+    </message>
+    <message>
+        <source>Dry run: closed-loop insertion…</source>
+        <translation>Essai à blanc : insertion en boucle fermée…</translation>
+    </message>
+    <message>
+        <source>Dry run failed: %1</source>
+        <translation>L&apos;essai à blanc a échoué : %1</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;%1&lt;/b&gt; after %2 commands. Predicted tip error: mean %3 mm, max %4 mm; depth %5 mm; closest approach to the obstacle %6 mm.</source>
+        <translation>&lt;b&gt;%1&lt;/b&gt; après %2 commandes. Erreur prédite de la pointe : moyenne %3 mm, max. %4 mm ; profondeur %5 mm ; plus courte distance à l&apos;obstacle %6 mm.</translation>
+    </message>
+    <message>
+        <source>Target reachable</source>
+        <translation>Cible atteignable</translation>
+    </message>
+    <message>
+        <source>Target not reached (%1)</source>
+        <translation>Cible non atteinte (%1)</translation>
+    </message>
+    <message>
+        <source>The case&apos;s image %1 was not found: the slice views show the labels only.</source>
+        <translation>L&apos;image du cas %1 est introuvable : les vues en coupe ne montrent que les étiquettes.</translation>
+    </message>
+    <message>
+        <source>Loading the case&apos;s image…</source>
+        <translation>Chargement de l&apos;image du cas…</translation>
+    </message>
+    <message>
+        <source>The case&apos;s image could not be read: %1</source>
+        <translation>L&apos;image du cas n&apos;a pas pu être lue : %1</translation>
+    </message>
+    <message>
+        <source>The image found for this case has another geometry than the one it was planned on; not used.</source>
+        <translation>L&apos;image trouvée pour ce cas n&apos;a pas la géométrie de celle sur laquelle il a été planifié ; elle n&apos;est pas utilisée.</translation>
     </message>
 </context>
 </TS>

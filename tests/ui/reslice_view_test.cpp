@@ -2,34 +2,24 @@
 // shows the foam's 10 mm thickness around its centre; the in-plane view lies in the thread's plane.
 #include <Eigen/Geometry>
 #include <QApplication>
-#include <QDir>
 #include <QSignalSpy>
 #include <QTest>
 #include <QWheelEvent>
 #include <cmath>
 #include <memory>
 
-#include "needlesteer/io/phantom.hpp"
-#include "needlesteer/io/segmentation.hpp"
 #include "needlesteer/ui/reslice_view.hpp"
+#include "phantom_fixture.hpp"
 
 using needlesteer::io::Phantom;
 using needlesteer::io::Volume;
 using needlesteer::ui::ResliceMode;
 using needlesteer::ui::ResliceView;
+using needlesteer::ui::test::phantom;
+using needlesteer::ui::test::saveFrame;
+using needlesteer::ui::test::vec;
 
 namespace {
-
-const Phantom& phantom() {
-  static const Phantom p = [] {
-    needlesteer::io::PhantomOptions options;
-    options.supersampling = 2;
-    return needlesteer::io::makePhantom(options);
-  }();
-  return p;
-}
-
-Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
 int grey(double hu, double window, double level) {
   return int(std::lround(255 * std::clamp((hu - (level - window / 2)) / window, 0.0, 1.0)));
@@ -42,11 +32,6 @@ double meanGrey(const QImage& img, const QPointF& centre, int half) {
   for (int dy = -half; dy <= half; ++dy)
     for (int dx = -half; dx <= half; ++dx, ++n) sum += qRed(img.pixel(centre.toPoint() + QPoint(dx, dy)));
   return sum / n;
-}
-
-void save(const QImage& image, const QString& name) {
-  QDir().mkpath(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR));
-  image.save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/") + name);
 }
 
 }  // namespace
@@ -81,7 +66,7 @@ class ResliceViewTest : public QObject {
     QVERIFY((view.plane()->normal() - Eigen::Vector3d::UnitX()).norm() < 1e-9);
     QVERIFY((view.pointAt(view.arcPosition()) - (entry + end) / 2).norm() < 1e-9);
     const QImage frame = view.grabFrame();
-    save(frame, QStringLiteral("reslice_view_needles_eye.png"));
+    saveFrame(frame, QStringLiteral("reslice_view_needles_eye.png"));
 
     // 60 mm square field of view, the path's point at its centre, superior up.
     const QRectF r = view.sliceRect();
@@ -145,7 +130,7 @@ class ResliceViewTest : public QObject {
     QVERIFY((plane.normal() - Eigen::Vector3d::UnitZ()).norm() < 1e-6);
     for (const auto& p : thread) QVERIFY(std::abs(plane.distance(p)) < 1e-6);
     const QImage frame = view.grabFrame();
-    save(frame, QStringLiteral("reslice_view_in_plane.png"));
+    saveFrame(frame, QStringLiteral("reslice_view_in_plane.png"));
     {
       // The wheel walks along the path, one millimetre per notch, within its length.
       ResliceView eye(ResliceMode::NeedlesEye);

@@ -1,67 +1,44 @@
 // SceneView (3D) on the demo phantom under Xvfb (Mesa llvmpipe): volume rendering, markers, trajectory,
 // crosshair and the tet mesh coloured by a per-element value, each checked in the rendered frame.
 #include <QApplication>
-#include <QDir>
 #include <QSurfaceFormat>
 #include <QTest>
 #include <QVTKOpenGLNativeWidget.h>
 #include <cmath>
 #include <memory>
-#include <set>
 #include <vtkRenderer.h>
 #include <vtkSmartVolumeMapper.h>
 #include <vtkVolume.h>
 
 #include "needlesteer/io/meshing.hpp"
-#include "needlesteer/io/phantom.hpp"
 #include "needlesteer/ui/scene_view.hpp"
 #include "needlesteer/ui/view_sampling.hpp"
+#include "phantom_fixture.hpp"
 
 using needlesteer::io::Phantom;
 using needlesteer::io::Volume;
 using needlesteer::ui::SceneView;
+using needlesteer::ui::test::countPixels;
+using needlesteer::ui::test::distinctColours;
+using needlesteer::ui::test::phantom;
+using needlesteer::ui::test::saveFrame;
+using needlesteer::ui::test::vec;
 
 namespace {
 
-const Phantom& phantom() {
-  static const Phantom p = [] {
-    needlesteer::io::PhantomOptions options;
-    options.supersampling = 2;
-    return needlesteer::io::makePhantom(options);
-  }();
-  return p;
-}
-
-Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
-
 // Pixels whose colour is close to `colour` (each channel within `tolerance`).
 int countNear(const QImage& img, const QColor& colour, int tolerance) {
-  int n = 0;
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x < img.width(); ++x) {
-      const QColor c = img.pixelColor(x, y);
-      n += std::abs(c.red() - colour.red()) <= tolerance && std::abs(c.green() - colour.green()) <= tolerance &&
+  return countPixels(img, [&](const QColor& c) {
+    return std::abs(c.red() - colour.red()) <= tolerance && std::abs(c.green() - colour.green()) <= tolerance &&
            std::abs(c.blue() - colour.blue()) <= tolerance;
-    }
-  return n;
+  });
 }
 
 // Magenta: red and blue high, green well below both (the trajectory's hue, whatever its shading).
 int magentaPixels(const QImage& img) {
-  int n = 0;
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x < img.width(); ++x) {
-      const QColor c = img.pixelColor(x, y);
-      n += c.red() > 120 && c.blue() > 120 && c.green() < std::min(c.red(), c.blue()) - 80;
-    }
-  return n;
-}
-
-int distinctColours(const QImage& img) {
-  std::set<QRgb> colours;
-  for (int y = 0; y < img.height(); y += 2)
-    for (int x = 0; x < img.width(); x += 2) colours.insert(img.pixel(x, y));
-  return int(colours.size());
+  return countPixels(img, [](const QColor& c) {
+    return c.red() > 120 && c.blue() > 120 && c.green() < std::min(c.red(), c.blue()) - 80;
+  });
 }
 
 int differingPixels(const QImage& a, const QImage& b) {
@@ -69,11 +46,6 @@ int differingPixels(const QImage& a, const QImage& b) {
   for (int y = 0; y < std::min(a.height(), b.height()); ++y)
     for (int x = 0; x < std::min(a.width(), b.width()); ++x) n += a.pixel(x, y) != b.pixel(x, y);
   return n;
-}
-
-void save(const QImage& image, const QString& name) {
-  QDir().mkpath(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR));
-  image.save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/") + name);
 }
 
 }  // namespace
@@ -101,7 +73,7 @@ class SceneViewTest : public QObject {
     const QImage volumeOnly = view.grabFrame();
     if (auto* smart = vtkSmartVolumeMapper::SafeDownCast(view.volumeProp()->GetMapper()))
       qInfo("volume render mode used: %d (1 = ray cast on the CPU, 2 = GPU)", smart->GetLastUsedRenderMode());
-    save(volumeOnly, QStringLiteral("scene_view_volume.png"));
+    saveFrame(volumeOnly, QStringLiteral("scene_view_volume.png"));
     QVERIFY2(differingPixels(empty, volumeOnly) > volumeOnly.width() * volumeOnly.height() / 20,
              "the volume rendering changed almost nothing");
     QCOMPARE(magentaPixels(volumeOnly), 0);
@@ -112,7 +84,7 @@ class SceneViewTest : public QObject {
     view.showMarkers(markers);
     view.showTrajectory(thread, {thread.front(), thread[thread.size() / 2], thread.back()});
     const QImage frame = view.grabFrame();
-    save(frame, QStringLiteral("scene_view_plan.png"));
+    saveFrame(frame, QStringLiteral("scene_view_plan.png"));
     QVERIFY2(distinctColours(frame) > 200, qPrintable(QString::number(distinctColours(frame))));
     const int magenta = magentaPixels(frame);
     QVERIFY2(magenta > 100, qPrintable(QString::number(magenta)));
@@ -162,7 +134,7 @@ class SceneViewTest : public QObject {
       QVERIFY2(std::abs(bounds[2 * a + 1] - ph.truth.foamMax[a]) < 1e-6, qPrintable(QString::number(bounds[2 * a + 1])));
     }
     const QImage frame = view.grabFrame();
-    save(frame, QStringLiteral("scene_view_tet_mesh.png"));
+    saveFrame(frame, QStringLiteral("scene_view_tet_mesh.png"));
     double redX = 0, greenX = 0;
     int red = 0, green = 0;
     // Left of the scalar bar (the right 15 % of the frame).

@@ -1,29 +1,30 @@
 // SliceView on the demo phantom, under Xvfb: what each orientation shows is checked against the phantom's
 // ground truth and the volume's geometry (origin, spacing, size), never against the view's own mapping.
 #include <QApplication>
-#include <QDir>
 #include <QSignalSpy>
 #include <QTest>
 #include <QWheelEvent>
 #include <cmath>
 #include <memory>
 
-#include "needlesteer/io/phantom.hpp"
 #include "needlesteer/io/segmentation.hpp"
 #include "needlesteer/ui/slice_view.hpp"
+#include "phantom_fixture.hpp"
 
 using needlesteer::io::LabelImage;
 using needlesteer::io::Phantom;
 using needlesteer::io::Volume;
 using needlesteer::ui::SliceOrientation;
 using needlesteer::ui::SliceView;
+using needlesteer::ui::test::saveFrame;
+using needlesteer::ui::test::vec;
 
 Q_DECLARE_METATYPE(Eigen::Vector3d)
 
 namespace {
 
 struct Data {
-  Phantom phantom;
+  const Phantom& phantom = needlesteer::ui::test::phantom();
   std::shared_ptr<const Volume> volume;
   std::shared_ptr<const LabelImage> labels;
 };
@@ -31,9 +32,6 @@ struct Data {
 const Data& data() {
   static const Data d = [] {
     Data out;
-    needlesteer::io::PhantomOptions options;
-    options.supersampling = 2;  // faster; voxel faces lie on the foam's faces either way
-    out.phantom = needlesteer::io::makePhantom(options);
     out.volume = std::make_shared<Volume>(out.phantom.volume);
     auto segmentation = needlesteer::io::segment(out.phantom.volume);
     if (segmentation) out.labels = std::make_shared<LabelImage>(segmentation.value().labels);
@@ -41,8 +39,6 @@ const Data& data() {
   }();
   return d;
 }
-
-Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
 // The volume's field of view along world axis a: from the first voxel's face to the last one's (mm).
 // The phantom's direction is the identity, so index axis a is world axis a.
@@ -99,11 +95,6 @@ double awayFromMarkers(const Phantom& ph, int axis) {
 
 bool isCyan(QRgb c) { return qRed(c) < 60 && qGreen(c) > 200 && qBlue(c) > 200; }
 
-void save(const QImage& image, const QString& name) {
-  QDir().mkpath(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR));
-  image.save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/") + name);
-}
-
 }  // namespace
 
 class SliceViewTest : public QObject {
@@ -140,7 +131,7 @@ class SliceViewTest : public QObject {
     // Air −1000 → 32, foam −850 → 223 (σ = 20 HU noise is 25 grey levels): 128 splits them.
     view.setWindowLevel(200, -925);
     const QImage frame = view.grabFrame();
-    save(frame, QStringLiteral("slice_view_fraction_%1.png").arg(QTest::currentDataTag()));
+    saveFrame(frame, QStringLiteral("slice_view_fraction_%1.png").arg(QTest::currentDataTag()));
 
     // The drawn rectangle has the field of view's aspect ratio.
     const QRectF r = view.sliceRect();
@@ -169,7 +160,7 @@ class SliceViewTest : public QObject {
     view.setWindowLevel(SliceView::kDefaultWindow, SliceView::kDefaultLevel);
     view.setLabels(d.labels);
     view.setCrosshairVisible(true);
-    save(view.grabFrame(), QStringLiteral("slice_view_labels_%1.png").arg(QTest::currentDataTag()));
+    saveFrame(view.grabFrame(), QStringLiteral("slice_view_labels_%1.png").arg(QTest::currentDataTag()));
   }
 
   void labelOverlayColoursTheThread() {
@@ -199,7 +190,7 @@ class SliceViewTest : public QObject {
     view.setLabels(d.labels);
     view.setLabelOpacity(0.6);
     const QImage overlaid = view.grabFrame();
-    save(overlaid, QStringLiteral("slice_view_thread_overlay.png"));
+    saveFrame(overlaid, QStringLiteral("slice_view_thread_overlay.png"));
     QVERIFY2(countRedNear(overlaid, threadPx) > 0, "no thread colour where the truth puts the thread");
     // The foam gets its amber tint (red and green above blue), the corner (air) stays as it was.
     const QRgb foamTinted = overlaid.pixel(foamPx.toPoint());
@@ -393,7 +384,7 @@ class SliceViewTest : public QObject {
     QTest::mouseRelease(&view, Qt::MiddleButton, Qt::NoModifier, QPoint(330, 240));
     QVERIFY(std::abs(view.sliceRect().left() - zoomed.left() - 30) < 1e-9);
     QVERIFY(std::abs(view.sliceRect().top() - zoomed.top() + 10) < 1e-9);
-    save(view.grabFrame(), QStringLiteral("slice_view_zoomed.png"));
+    saveFrame(view.grabFrame(), QStringLiteral("slice_view_zoomed.png"));
     QTest::keyClick(&view, Qt::Key_Home);
     QCOMPARE(view.zoom(), 1.0);
     QVERIFY(std::abs(view.sliceRect().width() / fovSize(v, 0) - pxPerMm) < 1e-9);
@@ -444,7 +435,7 @@ class SliceViewTest : public QObject {
     const Eigen::Vector3d point(40.0, 30.0, view.cursor().z());
     view.setControlPoints({Eigen::Vector3d(100, 10, point.z()), point}, 1);
     view.setTrajectory({Eigen::Vector3d(0, 30, 5), point, Eigen::Vector3d(100, 10, 5)});
-    save(view.grabFrame(), QStringLiteral("slice_view_plan.png"));
+    saveFrame(view.grabFrame(), QStringLiteral("slice_view_plan.png"));
     QSignalSpy dragged(&view, &SliceView::controlPointDragged);
     QSignalSpy clicked(&view, &SliceView::pointClicked);
     const QPoint start = expectedWidgetPosition(view, v, point).toPoint() + QPoint(2, -1);  // near, not on it

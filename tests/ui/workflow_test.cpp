@@ -20,7 +20,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <set>
 
 #include "needlesteer/io/phantom.hpp"
 #include "needlesteer/ui/case_document.hpp"
@@ -33,29 +32,17 @@
 #include "needlesteer/ui/segment_panel.hpp"
 #include "needlesteer/ui/slice_view.hpp"
 #include "needlesteer/ui/task_runner.hpp"
+#include "phantom_fixture.hpp"
 
 using namespace needlesteer;
 using namespace needlesteer::ui;
+using needlesteer::ui::test::countPixels;
+using needlesteer::ui::test::distinctColours;
 
 namespace {
 
 // The trajectory's magenta (kTrajectoryColour 255, 60, 255), also when seen through the foam's surface.
 bool trajectoryPixel(const QColor& c) { return c.red() > 200 && c.blue() > 150 && c.green() < 140 && c.red() - c.green() > 80; }
-
-int countPixels(const QImage& img, bool (*pred)(const QColor&)) {
-  int n = 0;
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x < img.width(); ++x)
-      if (pred(img.pixelColor(x, y))) ++n;
-  return n;
-}
-
-int distinctColours(const QImage& img) {
-  std::set<QRgb> colours;
-  for (int y = 0; y < img.height(); y += 2)
-    for (int x = 0; x < img.width(); x += 2) colours.insert(img.pixel(x, y));
-  return int(colours.size());
-}
 
 QString outputDir() {
   QDir().mkpath(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR));

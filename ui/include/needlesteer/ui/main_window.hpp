@@ -2,7 +2,9 @@
 // NeedleSteer's main window: the planning workflow as steps (Import → Segment → Mesh → Plan → Guide →
 // Replay) on the left, each with its panel; three slice views, the 3D view and the two views resliced
 // along the trajectory on the right; menus, undo/redo, recent files, a progress bar with Cancel for the
-// long work (run on a worker thread), and errors shown inline in the window.
+// long work, and errors shown inline in the window. The long work itself (import, DICOM scan, segmentation,
+// meshing, dry run, on a worker thread) is the WorkflowController's: the window starts it and shows what it
+// hands back.
 #include <Eigen/Core>
 #include <QMainWindow>
 #include <QString>
@@ -30,6 +32,7 @@ class SceneView;
 class SegmentPanel;
 class SliceView;
 class TaskRunner;
+class WorkflowController;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -42,6 +45,7 @@ class MainWindow : public QMainWindow {
   ResliceView* resliceView(int i) const { return reslices_[static_cast<size_t>(i)]; }  // in-plane, needle's eye
   CaseDocument* document() const { return document_; }
   TaskRunner* tasks() const { return tasks_; }
+  WorkflowController* workflow() const { return workflow_; }
   ImportPanel* importPanel() const { return importPanel_; }
   SegmentPanel* segmentPanel() const { return segmentPanel_; }
   MeshPanel* meshPanel() const { return meshPanel_; }
@@ -88,6 +92,7 @@ class MainWindow : public QMainWindow {
   void createActions();
   void createMenusAndToolbar();
   void connectDocument();
+  void connectWorkflow();
   void refreshSteps();
   void refreshScene();
   void refreshTrajectory();
@@ -105,11 +110,11 @@ class MainWindow : public QMainWindow {
   bool saveCaseAs();
   // Asks to save unsaved changes before they would be replaced; false when the user cancels.
   bool maybeSave();
-  void findCaseImage();
   void setLanguage(const QString& code);
 
   CaseDocument* document_ = nullptr;
   TaskRunner* tasks_ = nullptr;
+  WorkflowController* workflow_ = nullptr;  // the background work: import, segment, mesh, dry run
   Step currentStep_ = Step::Import;
   bool demoChain_ = false;
   QString lastError_;
