@@ -52,6 +52,7 @@ Command replayCommand() {
       j["final_error_mm"] = mm(s.finalError);
       j["final_depth_mm"] = mm(s.finalDepth);
       j["status"] = s.status;
+      j["dropped"] = s.dropped;
       j["csv"] = csvFiles;
       std::cout << j.dump(2) << '\n';
       return kExitOk;

@@ -93,14 +93,14 @@ Command robotSimCommand() {
       j["port"] = s.port();
       j["seconds"] = elapsed();
       j["poses_sent"] = s.posesSent();
-      j["targets_received"] = s.receivedTargets().size();
+      j["targets_received"] = s.targetsReceived();
       j["commands"] = s.commands();
       j["rejected_messages"] = s.rejectedMessages();
       j["phase"] = s.phase();
       std::cout << j.dump(2) << '\n';
     } else {
       std::cout << "robot-sim: stopped after " << elapsed() << " s: " << s.posesSent() << " poses sent, "
-                << s.receivedTargets().size() << " targets and " << s.commands().size() << " commands received, "
+                << s.targetsReceived() << " targets and " << s.commands().size() << " commands received, "
                 << s.rejectedMessages() << " messages rejected\n";
     }
     return kExitOk;

@@ -85,6 +85,7 @@ double median(std::vector<double> v) {
 
 // The pose `to`, limited to one command's motion from `from` (the robot's velocity limit).
 Pose limitedPose(const Pose& from, const Pose& to, double maxMove, double maxRotation) {
+  if (!to.position.allFinite() || !to.orientation.coeffs().allFinite()) return from;  // hold on NaN/inf
   Pose p = to;
   const Vec3 d = to.position - from.position;
   if (d.norm() > maxMove) p.position = from.position + d * (maxMove / d.norm());

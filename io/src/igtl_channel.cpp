@@ -70,23 +70,33 @@ engine::Result<std::unique_ptr<IgtlChannel>> IgtlChannel::connect(const std::str
   }
   setNonBlocking(fd);
   int rc = ::connect(fd, found->ai_addr, found->ai_addrlen);
+  int err = rc == 0 ? 0 : errno;  // read before freeaddrinfo, which may change errno
   ::freeaddrinfo(found);
-  if (rc != 0 && errno == EINPROGRESS) {
+  if (rc != 0 && err == EINPROGRESS) {
+    // Wait for the handshake to the deadline; a signal (EINTR) only restarts the wait.
+    const double end = steadySeconds() + timeoutSeconds;
     pollfd p{fd, POLLOUT, 0};
-    rc = ::poll(&p, 1, millis(timeoutSeconds));
+    for (;;) {
+      const double left = end - steadySeconds();
+      rc = left > 0 ? ::poll(&p, 1, millis(left)) : 0;
+      if (rc >= 0 || errno != EINTR) break;
+    }
     if (rc == 0) {
       ::close(fd);
       return engine::makeError("cannot connect to " + where + ": no answer within " +
                                std::to_string(millis(timeoutSeconds)) + " ms");
     }
-    int err = 0;
-    socklen_t len = sizeof err;
-    ::getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &len);
+    if (rc < 0) {
+      err = errno;
+    } else {
+      err = 0;
+      socklen_t len = sizeof err;
+      if (::getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &len) != 0) err = errno;
+    }
     rc = err == 0 ? 0 : -1;
-    errno = err;
   }
   if (rc != 0) {
-    const std::string why = errnoText();
+    const std::string why = std::strerror(err);
     ::close(fd);
     return engine::makeError("cannot connect to " + where + ": " + why);
   }

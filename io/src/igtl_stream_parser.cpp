@@ -1,5 +1,6 @@
 #include "needlesteer/io/igtl_stream_parser.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace needlesteer::io {
@@ -74,9 +75,10 @@ std::optional<IgtlMessage> IgtlStreamParser::next() {
       fail("the bytes where a message type belongs are not a type name: the stream is out of step");
       break;
     }
-    if (h.bodySize > options_.maxBodySize) {
+    const std::uint64_t limit = std::min(options_.maxBodySize, kIgtlMaxBodySizeCap);
+    if (h.bodySize > limit) {
       fail(h.type + " '" + h.deviceName + "': body of " + std::to_string(h.bodySize) + " bytes exceeds the limit of " +
-           std::to_string(options_.maxBodySize));
+           std::to_string(limit));
       break;
     }
     const std::size_t total = kIgtlHeaderSize + static_cast<std::size_t>(h.bodySize);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <locale>
+#include <tuple>
 
 #include "recording_sqlite.hpp"
 
@@ -245,26 +246,35 @@ engine::Status RecordingReader::fill(RecordingSamples& out, double from, double 
               return {};
             });
   if (!s) return s;
-  s = query(rangeSql("t, command, needle_nodes, needle, tissue_nodes, tissue, seq, encoding",
-                     "simulation_states", latest),
-            "simulation_states", [&](const Statement& r) -> engine::Status {
-              SimulationStateSample m;
-              const std::string where = name + ": simulation state " + std::to_string(r.integer(6));
-              if (r.text(7) != "f64le")
-                return engine::makeError(where + ": unknown encoding '" + r.text(7) + "'");
-              m.time = r.real(0);
-              m.command = static_cast<int>(r.integer(1));
-              m.needleNodes.resize(3, r.integer(2));
-              m.tissueDisplacements.resize(3, r.integer(4));
-              if (!detail::fromBlob(r.blob(3), r.bytes(3), m.needleNodes.data(),
-                                    static_cast<std::size_t>(m.needleNodes.size())) ||
-                  !detail::fromBlob(r.blob(5), r.bytes(5), m.tissueDisplacements.data(),
-                                    static_cast<std::size_t>(m.tissueDisplacements.size()))) {
-                return engine::makeError(where + ": a BLOB does not match its node count");
-              }
-              out.simulationStates.push_back(std::move(m));
-              return {};
-            });
+  s = query(
+      rangeSql("t, command, needle_nodes, needle, tissue_nodes, tissue, seq, encoding", "simulation_states",
+               latest),
+      "simulation_states", [&](const Statement& r) -> engine::Status {
+        SimulationStateSample m;
+        const std::string where = name + ": simulation state " + std::to_string(r.integer(6));
+        if (r.text(7) != "f64le") return engine::makeError(where + ": unknown encoding '" + r.text(7) + "'");
+        m.time = r.real(0);
+        m.command = static_cast<int>(r.integer(1));
+        // Counts come from the file: check them against the BLOBs (3 doubles, 24 bytes, a node)
+        // before allocating, so a damaged row gives an error rather than a huge allocation.
+        for (const auto& [count, blob, what] : {std::tuple{2, 3, "needle"}, std::tuple{4, 5, "tissue"}}) {
+          if (r.integer(count) < 0 || r.bytes(blob) % 24 != 0 || r.integer(count) != r.bytes(blob) / 24) {
+            return engine::makeError(where + ": damaged file: " + std::to_string(r.integer(count)) + " " +
+                                     what + " nodes but " + std::to_string(r.bytes(blob)) +
+                                     " bytes of positions (24 a node)");
+          }
+        }
+        m.needleNodes.resize(3, r.integer(2));
+        m.tissueDisplacements.resize(3, r.integer(4));
+        if (!detail::fromBlob(r.blob(3), r.bytes(3), m.needleNodes.data(),
+                              static_cast<std::size_t>(m.needleNodes.size())) ||
+            !detail::fromBlob(r.blob(5), r.bytes(5), m.tissueDisplacements.data(),
+                              static_cast<std::size_t>(m.tissueDisplacements.size()))) {
+          return engine::makeError(where + ": a BLOB does not match its node count");
+        }
+        out.simulationStates.push_back(std::move(m));
+        return {};
+      });
   if (!s) return s;
   if (!latest) {
     s = query(rangeSql("t, kind, message", "events", false), "events", [&](const Statement& r) {
@@ -375,6 +385,12 @@ engine::Result<RecordingSummary> RecordingReader::summary() const {
   if (!status.ok())
     return engine::makeError("cannot read events of recording '" + path_ + "': " + sqlite3_errmsg(db_));
   if (status.step() == SQLITE_ROW) sum.status = status.text(0);
+  // A "dropped" event's message starts with the count (SQLite's CAST reads that leading integer).
+  Statement dropped(db_,
+                    "SELECT coalesce(sum(CAST(message AS INTEGER)), 0) FROM events WHERE kind = 'dropped'");
+  if (!dropped.ok() || dropped.step() != SQLITE_ROW)
+    return engine::makeError("cannot read events of recording '" + path_ + "': " + sqlite3_errmsg(db_));
+  sum.dropped = static_cast<std::size_t>(std::max<std::int64_t>(0, dropped.integer(0)));
   return sum;
 }
 

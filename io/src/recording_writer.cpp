@@ -1,8 +1,10 @@
 #include "needlesteer/io/recording_writer.hpp"
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "needlesteer/engine/version.hpp"
 #include "needlesteer/io/library_versions.hpp"
@@ -66,20 +68,54 @@ void bindVec6(Statement& s, int first, const engine::Vec6& v) {
   for (int i = 0; i < 6; ++i) s.bind(first + i, v[i]);
 }
 
+// What a queued sample holds in memory (for the queue cap), about.
+template <class Sample>
+std::size_t sampleBytes(const Sample& sample) {
+  return sizeof(Sample) +
+         std::visit(
+             [](const auto& v) -> std::size_t {
+               using T = std::decay_t<decltype(v)>;
+               if constexpr (std::is_same_v<T, RobotPoseSample>) {
+                 return v.source.capacity();
+               } else if constexpr (std::is_same_v<T, ObservationSample>) {
+                 return v.markers.capacity() * sizeof(MarkerObservation);
+               } else if constexpr (std::is_same_v<T, SimulationStateSample>) {
+                 return static_cast<std::size_t>(v.needleNodes.size() + v.tissueDisplacements.size()) *
+                        sizeof(double);
+               } else if constexpr (std::is_same_v<T, EventSample>) {
+                 return v.kind.capacity() + v.message.capacity();
+               } else if constexpr (std::is_same_v<T, VideoFrameRecord>) {
+                 return v.camera.capacity() + v.jpeg.capacity() + v.videoPath.capacity();
+               } else {
+                 return 0;
+               }
+             },
+             sample);
+}
+
 }  // namespace
 
 engine::Result<std::unique_ptr<RecordingWriter>> RecordingWriter::create(const std::string& path,
                                                                          RecordingMetadata metadata,
                                                                          RecordingWriterOptions options) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(path, ec)) {
-    if (!options.overwrite) return engine::makeError("recording '" + path + "' already exists");
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix, ec);
-  }
   if (options.commitInterval <= std::chrono::milliseconds(0) ||
       options.commitInterval > std::chrono::milliseconds(100)) {
     return engine::makeError("recording '" + path + "': the commit interval must be in (0, 100] ms");
+  }
+  if (options.maxQueueBytes == 0)
+    return engine::makeError("recording '" + path + "': the queue cap (maxQueueBytes) must be positive");
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    if (!options.overwrite) return engine::makeError("recording '" + path + "' already exists");
+    fs::remove(path, ec);
+  }
+  // A -wal / -shm left without its file (or by the file just removed) would replay into the new file.
+  for (const char* suffix : {"-wal", "-shm"}) {
+    fs::remove(path + suffix, ec);
+    if (fs::exists(path + suffix, ec))
+      return engine::makeError("cannot create recording '" + path + "': cannot remove the stale '" + path +
+                               suffix + "'");
   }
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
@@ -145,6 +181,7 @@ engine::Result<std::unique_ptr<RecordingWriter>> RecordingWriter::create(const s
                              &st.simulation, &st.event, &st.frame}) {
     if (!s->ok()) return engine::makeError("cannot create recording '" + path + "': " + sqliteMessage(db));
   }
+  writer->running_ = true;  // no other thread has the writer yet
   writer->thread_ = std::thread([w = writer.get()] { w->run(); });
   return writer;
 }
@@ -176,13 +213,49 @@ double RecordingWriter::now() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+void RecordingWriter::drop(std::size_t n, const std::string& why) {
+  if (n == 0) return;
+  dropped_ += n;
+  if (dropReasons_.size() < 4 &&
+      std::find(dropReasons_.begin(), dropReasons_.end(), why) == dropReasons_.end())
+    dropReasons_.push_back(why);
+}
+
 void RecordingWriter::push(Sample sample) {
+  const std::size_t bytes = sampleBytes(sample);
+  const bool frame = std::holds_alternative<VideoFrameRecord>(sample);
   std::lock_guard lock(mutex_);
-  if (closed_ || stop_ || !error_.empty() || !thread_.joinable()) {
-    ++dropped_;
+  if (closing_ || closed_ || stop_ || !error_.empty() || !running_) {
+    drop(1, "added after the recording was closed or failed");
+    return;
+  }
+  const std::size_t cap = options_.maxQueueBytes;
+  if (queueBytes_ + bytes > cap && !frame && queuedFrames_ > 0) {
+    // The disk is behind: make room by dropping queued video frames, oldest first, one pass.
+    std::deque<Sample> kept;
+    std::size_t n = 0;
+    for (auto& s : queue_) {
+      if (queueBytes_ + bytes > cap && std::holds_alternative<VideoFrameRecord>(s)) {
+        queueBytes_ -= sampleBytes(s);
+        --queuedFrames_;
+        ++n;
+      } else {
+        kept.push_back(std::move(s));
+      }
+    }
+    queue_.swap(kept);
+    drop(n, "the recording queue was full (the disk is behind): video frames dropped first");
+    committed_ += n;  // done with, for flush()
+    written_.notify_all();
+  }
+  if (queueBytes_ + bytes > cap) {
+    drop(1, frame ? "the recording queue was full (the disk is behind): video frames dropped first"
+                  : "the recording queue was full (the disk is behind)");
     return;
   }
   queue_.push_back(std::move(sample));
+  queueBytes_ += bytes;
+  if (frame) ++queuedFrames_;
   ++queued_;
 }
 
@@ -192,24 +265,82 @@ void RecordingWriter::add(ObservationSample sample) { push(std::move(sample)); }
 void RecordingWriter::add(ControllerStateSample sample) { push(std::move(sample)); }
 void RecordingWriter::add(SimulationStateSample sample) { push(std::move(sample)); }
 void RecordingWriter::add(EventSample sample) { push(std::move(sample)); }
-void RecordingWriter::add(VideoFrameSample sample) { push(std::move(sample)); }
+
+void RecordingWriter::add(VideoFrameSample sample) {
+  VideoFrameRecord r;
+  r.time = sample.time;
+  r.camera = std::move(sample.camera);
+  r.frameIndex = sample.frameIndex;
+  r.width = sample.image.width;
+  r.height = sample.image.height;
+  r.videoPath = std::move(sample.videoPath);
+  if (!sample.image.empty()) {
+    // Encoded here, on the caller's thread (see the header); a frame that cannot be is dropped, with why.
+    const std::string which = "frame " + std::to_string(r.frameIndex) + " of camera '" + r.camera + "'";
+    std::string why;
+    const std::size_t expected = static_cast<std::size_t>(r.width) * static_cast<std::size_t>(r.height) * 3;
+    if (sample.image.bgr.size() != expected) {
+      why = which + ": " + std::to_string(sample.image.bgr.size()) + " bytes of pixels for " +
+            std::to_string(r.width) + " x " + std::to_string(r.height) + " (" + std::to_string(expected) +
+            " expected)";
+    } else {
+      try {
+        r.jpeg = encodeJpeg(sample.image);
+        if (r.jpeg.empty()) why = which + ": JPEG encoding gave no bytes";
+      } catch (const std::exception& e) {
+        why = which + ": cannot encode it as JPEG: " + e.what();
+      }
+    }
+    if (!why.empty()) {
+      std::lock_guard lock(mutex_);
+      drop(1, why);
+      return;
+    }
+  }
+  push(std::move(r));
+}
 
 void RecordingWriter::run() {
   std::unique_lock lock(mutex_);
+  // Commits start every interval from the start of the previous one, not from its end, so a slow
+  // batch does not push every later commit back.
+  auto nextCommit = std::chrono::steady_clock::now() + options_.commitInterval;
+  std::deque<Sample> batch;
   for (;;) {
-    wake_.wait_for(lock, options_.commitInterval, [&] { return stop_ || flushRequested_; });
+    wake_.wait_until(lock, nextCommit, [&] { return stop_ || flushRequested_; });
+    nextCommit = std::chrono::steady_clock::now() + options_.commitInterval;
     flushRequested_ = false;
-    if (!queue_.empty()) {
-      std::deque<Sample> batch;
+    const bool failed = !error_.empty();
+    const bool unreported = !failed && dropped_ > droppedReported_;
+    if (!queue_.empty() || unreported) {
       batch.swap(queue_);
-      const bool failed = !error_.empty();
-      lock.unlock();
-      engine::Status s = failed ? engine::Status{} : writeBatch(batch);
-      const std::size_t n = batch.size();
+      queueBytes_ = 0;
+      queuedFrames_ = 0;
+      const std::size_t n = batch.size();  // the samples queued by add()
+      engine::Status s;
+      try {
+        if (unreported) {
+          std::string why;
+          for (const auto& r : dropReasons_) why += (why.empty() ? "" : "; ") + r;
+          dropReasons_.clear();
+          // The message starts with the count: RecordingReader::summary() adds these up.
+          batch.push_back(EventSample{
+              now(), "dropped", std::to_string(dropped_ - droppedReported_) + " samples dropped: " + why});
+          droppedReported_ = dropped_;
+        }
+        lock.unlock();
+        if (!failed) s = writeBatch(batch);
+      } catch (const std::exception& e) {
+        s = engine::makeError("cannot write to recording '" + path_ + "': " + e.what());
+      } catch (...) {
+        s = engine::makeError("cannot write to recording '" + path_ + "': unknown exception");
+      }
+      // An exception may leave the transaction open: its rows are not committed, so roll it back.
+      if (!s && sqlite3_get_autocommit(db_) == 0) (void)exec(db_, "ROLLBACK", path_);
       batch.clear();
-      lock.lock();
+      if (!lock.owns_lock()) lock.lock();
       if (!s && error_.empty()) error_ = s.error();
-      if (failed) dropped_ += n;
+      if (failed || !s) dropped_ += n;  // not written, or rolled back
       committed_ += n;
     }
     written_.notify_all();
@@ -304,16 +435,16 @@ engine::Status RecordingWriter::writeBatch(std::deque<Sample>& batch) {
             st.event.bind(4, v.message);
             if (!done(st.event)) return false;
             ++st.nextEvent;
-          } else if constexpr (std::is_same_v<T, VideoFrameSample>) {
+          } else if constexpr (std::is_same_v<T, VideoFrameRecord>) {
             Statement& s = st.frame;
             s.bind(1, st.nextFrame);
             s.bind(2, v.time);
             s.bind(3, v.camera);
             s.bind(4, v.frameIndex);
-            s.bind(5, v.image.width);
-            s.bind(6, v.image.height);
-            if (!v.image.empty()) {
-              s.bindBlob(7, encodeJpeg(v.image));
+            s.bind(5, v.width);
+            s.bind(6, v.height);
+            if (!v.jpeg.empty()) {
+              s.bindBlob(7, v.jpeg);
             } else {
               s.bindNull(7);
             }
@@ -335,42 +466,49 @@ engine::Status RecordingWriter::writeBatch(std::deque<Sample>& batch) {
     (void)exec(db_, "ROLLBACK", path_);
     return engine::makeError("cannot write to recording '" + path_ + "': " + m);
   }
-  return exec(db_, "COMMIT", path_);
+  if (auto s = exec(db_, "COMMIT", path_); !s) {
+    if (sqlite3_get_autocommit(db_) == 0) (void)exec(db_, "ROLLBACK", path_);
+    return s;
+  }
+  return {};
 }
 
 engine::Status RecordingWriter::flush() {
   std::unique_lock lock(mutex_);
-  if (!thread_.joinable())
-    return error_.empty() ? engine::Status{} : engine::Status(engine::makeError(error_));
-  const std::uint64_t target = queued_;
-  flushRequested_ = true;
-  wake_.notify_all();
-  written_.wait(lock, [&] { return committed_ >= target; });
+  if (running_ && !closed_) {
+    // During a close() the writer thread still writes everything queued before it stops.
+    const std::uint64_t target = queued_;
+    flushRequested_ = true;
+    wake_.notify_all();
+    written_.wait(lock, [&] { return committed_ >= target || closed_; });
+  }
   return error_.empty() ? engine::Status{} : engine::Status(engine::makeError(error_));
 }
 
 engine::Status RecordingWriter::close() {
   {
-    std::lock_guard lock(mutex_);
-    if (closed_) return error_.empty() ? engine::Status{} : engine::Status(engine::makeError(error_));
-  }
-  if (thread_.joinable()) {
-    {
-      std::lock_guard lock(mutex_);
-      stop_ = true;
+    std::unique_lock lock(mutex_);
+    if (closing_ || closed_) {
+      // Another close() owns thread_ and db_: wait for it to finish.
+      closedCv_.wait(lock, [&] { return closed_; });
+      return error_.empty() ? engine::Status{} : engine::Status(engine::makeError(error_));
     }
-    wake_.notify_all();
-    thread_.join();
+    closing_ = true;
+    stop_ = true;
   }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
   statements_.reset();
   std::lock_guard lock(mutex_);
-  closed_ = true;
   if (db_) {
     // Fold the WAL into the file so that a closed recording is one self-contained file.
     (void)exec(db_, "PRAGMA wal_checkpoint(TRUNCATE)", path_);
     if (sqlite3_close(db_) != SQLITE_OK && error_.empty()) error_ = "cannot close recording '" + path_ + "'";
     db_ = nullptr;
   }
+  closed_ = true;
+  closedCv_.notify_all();
+  written_.notify_all();
   return error_.empty() ? engine::Status{} : engine::Status(engine::makeError(error_));
 }
 

@@ -53,6 +53,14 @@ engine::Status IgtlRobotLink::request(RobotAction action) {
     return engine::makeError("robot: '" + std::string(robotActionName(action)) + "' is not possible while " +
                              std::string(robotStateName(s)));
   }
+  if (action == RobotAction::start || action == RobotAction::resume) {
+    // Moving a robot that stands outside the workspace would start from a pose no plan allows.
+    if (const auto pose = lastPose()) {
+      if (auto w = checkWorkspace(config_.limits, *pose); !w) {
+        return engine::makeError("robot: cannot " + std::string(robotActionName(action)) + ": the robot's pose is outside the workspace (" + w.error() + ")");
+      }
+    }
+  }
   std::lock_guard lock(inboxMutex_);
   inbox_.push_back({false, action, {}});
   return {};
@@ -90,7 +98,16 @@ void IgtlRobotLink::push(RobotEvent e) {
   e.state = state_.load();
   if (e.time == 0) e.time = steadySeconds();
   std::lock_guard lock(eventsMutex_);
-  if (events_.size() >= kMaxEvents) events_.pop_front();  // nobody polls: the oldest go first
+  if (events_.size() >= kMaxEvents) {
+    // Nobody polls: the oldest go first, but never a state change (a fault must reach the GUI).
+    const auto victim = std::find_if(events_.begin(), events_.end(),
+                                     [](const RobotEvent& x) { return x.kind != RobotEventKind::stateChanged; });
+    if (victim != events_.end()) {
+      events_.erase(victim);
+    } else {
+      events_.pop_front();
+    }
+  }
   events_.push_back(std::move(e));
 }
 
@@ -106,6 +123,7 @@ void IgtlRobotLink::setState(RobotState to, const std::string& why, double laten
     return;
   }
   state_ = to;
+  poseSeqAtState_ = poseSeq_;
   if (robotMayMove(to) && !robotMayMove(from)) watchFrom_ = steadySeconds();
   RobotEvent e;
   e.kind = RobotEventKind::stateChanged;
@@ -115,6 +133,15 @@ void IgtlRobotLink::setState(RobotState to, const std::string& why, double laten
 }
 
 double IgtlRobotLink::lastPoseAge(double now) const { return now - std::max(lastPoseAt_, watchFrom_); }
+
+void IgtlRobotLink::clearPose() {
+  {
+    std::lock_guard lock(poseMutex_);
+    lastPose_.reset();
+  }
+  lastPoseAt_ = 0;
+  lastPoseStamp_ = 0;
+}
 
 void IgtlRobotLink::fault(const std::string& why, double latency) {
   if (state_.load() == RobotState::fault || state_.load() == RobotState::disconnected) return;
@@ -129,7 +156,7 @@ bool IgtlRobotLink::sendCommand(RobotAction a, const std::string& command, bool 
   IgtlString s{"CMD_" + std::to_string(id), command, 3};
   auto bytes = encodeString(s, igtlNow());
   if (!bytes || !channel_) return false;
-  if (auto st = channel_->send(*bytes); !st) {
+  if (auto st = channel_->send(*bytes, sendTimeout()); !st) {
     RobotEvent e;
     e.kind = RobotEventKind::error;
     e.text = "robot: cannot send " + command + ": " + st.error();
@@ -148,6 +175,8 @@ void IgtlRobotLink::run() {
       work.swap(inbox_);
     }
     for (const Request& r : work) handle(r);
+    // A send that failed above closed the channel: that is a lost link too, whatever the state.
+    if (channel_ && !channel_->isOpen()) linkLost(channel_->closeReason());
     if (channel_ && channel_->isOpen()) {
       // Wake up at the watchdog's deadline rather than up to a poll period after it.
       double wait = config_.pollPeriod;
@@ -172,6 +201,7 @@ void IgtlRobotLink::run() {
       std::this_thread::sleep_for(std::chrono::duration<double>(config_.pollPeriod));
     }
     checkTimers();
+    if (channel_ && !channel_->isOpen()) linkLost(channel_->closeReason());  // the watchdog's STOP failed
   }
   if (channel_ && channel_->isOpen() && robotMayMove(state_.load())) sendCommand(RobotAction::stop, "STOP", false);
   channel_.reset();
@@ -206,13 +236,16 @@ void IgtlRobotLink::handleAction(RobotAction a) {
         return;
       }
       channel_ = std::move(c).value();
-      lastPoseAt_ = 0;
+      clearPose();  // a pose from an earlier connection says nothing about this one
       setState(RobotState::connected, "connected to " + config_.host + ":" + std::to_string(config_.port));
       return;
     }
     case RobotAction::disconnect:
+      // From ready the robot is powered and may move: tell it to stop before going away.
+      if (robotMayMove(s) && channel_ && channel_->isOpen()) sendCommand(RobotAction::stop, "STOP", false);
       channel_.reset();
       pending_.clear();
+      clearPose();
       setState(RobotState::disconnected, "disconnected by the user");
       return;
     case RobotAction::reset:
@@ -221,6 +254,7 @@ void IgtlRobotLink::handleAction(RobotAction a) {
         setState(RobotState::connected, "fault reset");
       } else {
         channel_.reset();
+        clearPose();
         setState(RobotState::disconnected, "fault reset; the link is down");
       }
       return;
@@ -230,35 +264,61 @@ void IgtlRobotLink::handleAction(RobotAction a) {
       sendCommand(a, commandName(a), true);
       return;
     case RobotAction::pause:
-      // Setpoints stop at once; the ACK confirms the robot holds.
-      if (sendCommand(a, commandName(a), true)) setState(RobotState::paused, "paused by the user");
+      // Setpoints stop at once; the ACK confirms the robot holds. A late ACK of an earlier command
+      // (START, RESUME) must not move the link on any more.
+      pending_.clear();
+      if (sendCommand(a, commandName(a), true)) {
+        setState(RobotState::paused, "paused by the user");
+      } else {
+        fault("could not send PAUSE to the robot", 0);
+      }
       return;
     case RobotAction::stop:
-      sendCommand(a, commandName(a), true);
-      setState(RobotState::stopped, "stopped by the user");
+      pending_.clear();
+      if (sendCommand(a, commandName(a), true)) {
+        setState(RobotState::stopped, "stopped by the user");
+      } else {
+        fault("could not send STOP to the robot", 0);
+      }
       return;
     case RobotAction::emergencyStop:
-      sendCommand(a, commandName(a), false);
+      // Acknowledged like STOP: a missing or refused ACK is a fault (checkTimers, handleAck).
+      pending_.clear();
+      if (!sendCommand(a, commandName(a), true)) {
+        fault("could not send EMERGENCY to the robot", 0);
+        return;
+      }
       if (s != RobotState::fault) setState(RobotState::stopped, "emergency stop");
       return;
   }
 }
 
 void IgtlRobotLink::handleTarget(const engine::Pose& target) {
-  if (state_.load() != RobotState::inserting || !channel_) return;  // paused or stopped meanwhile: dropped
-  const double stamp = igtlSeconds(igtlTimestamp(igtlNow()));
+  // Paused or stopped meanwhile, or the link went down: dropped.
+  if (state_.load() != RobotState::inserting || !channel_ || !channel_->isOpen()) return;
+  // The interval comes from the steady clock (a step of the wall clock must not credit a long one),
+  // and the stamp follows it, so that the stamps stay monotonic and say the interval the clamp used.
+  const double now = steadySeconds();
+  const double elapsed = std::max(0.0, now - lastSentSteady_);
+  const double stamp = lastSentStamp_ + elapsed;
   RobotLimits limits = config_.limits;
-  const double dt = std::clamp(stamp - lastSentStamp_, 0.0, limits.maxStepInterval);
+  const double dt = std::min(elapsed, limits.maxStepInterval);
   // The margin comes off the distance the interval allows, not off the speed.
   const double allowed = std::max(0.0, limits.maxSpeed * limits.safetyFactor * dt - kWireMargin);
   limits.maxSpeed = dt > 0 ? allowed / (limits.safetyFactor * dt) : limits.maxSpeed;
   const LimitedTarget lt = limitStep(limits, lastSent_, target, dt);
+  // Every pose that goes out is checked, the clamped intermediate ones too.
+  if (auto w = checkWorkspace(config_.limits, lt.pose); !w) {
+    fault("setpoint not sent: " + w.error(), 0);
+    return;
+  }
   IgtlTransform t{config_.targetDevice, poseToMatrixMm(lt.pose), stamp};
   auto bytes = encodeTransform(t);
   if (!bytes) return;
-  if (auto st = channel_->send(*bytes); !st) return;  // the closed link is handled by the loop
+  if (auto st = channel_->send(*bytes, sendTimeout()); !st) return;  // the closed link is handled by the loop
   lastSent_ = asOnTheWire(lt.pose);
-  lastSentStamp_ = stamp;
+  lastSentStamp_ = igtlSeconds(igtlTimestamp(stamp));  // as the robot reads it
+  lastSentSteady_ = now;
   {
     std::lock_guard lock(poseMutex_);
     ++counters_.targetsSent;
@@ -284,7 +344,12 @@ void IgtlRobotLink::handleMessage(const IgtlMessage& m) {
       return;
     }
     const engine::Pose pose = poseFromMatrixMm(t->matrix);
-    lastPoseAt_ = m.receivedAt;
+    // Only a pose newer than the last one shows a live controller (a frozen one may re-send its last).
+    if (t->timestamp > lastPoseStamp_) {
+      lastPoseStamp_ = t->timestamp;
+      lastPoseAt_ = m.receivedAt;
+      ++poseSeq_;
+    }
     {
       std::lock_guard lock(poseMutex_);
       lastPose_ = pose;
@@ -295,6 +360,14 @@ void IgtlRobotLink::handleMessage(const IgtlMessage& m) {
     e.pose = pose;
     e.time = m.receivedAt;
     push(std::move(e));
+    if (config_.maxTrackingError > 0 && state_.load() == RobotState::inserting) {
+      const double lag = (pose.position - lastSent_.position).norm();
+      if (lag > config_.maxTrackingError) {
+        fault("the robot does not follow: its pose is " + std::to_string(lag * 1e3) + " mm from the last setpoint (limit " +
+                  std::to_string(config_.maxTrackingError * 1e3) + " mm)",
+              0);
+      }
+    }
   } else if (type == "STRING" && m.header.deviceName.rfind("ACK_", 0) == 0) {
     auto s = decodeString(m);
     std::uint64_t id = 0;
@@ -325,7 +398,7 @@ void IgtlRobotLink::handleAck(std::uint64_t id, const std::string& text) {
   pending_.erase(it);
   if (text != p.command) {
     const std::string why = "the robot refused " + p.command + ": " + text;
-    if (p.action == RobotAction::stop || p.action == RobotAction::pause) {
+    if (p.action == RobotAction::stop || p.action == RobotAction::pause || p.action == RobotAction::emergencyStop) {
       fault(why, 0);
     } else {
       RobotEvent e;
@@ -349,9 +422,20 @@ void IgtlRobotLink::handleAck(std::uint64_t id, const std::string& text) {
     case RobotAction::resume:
       if ((p.action == RobotAction::start && s == RobotState::ready) ||
           (p.action == RobotAction::resume && s == RobotState::paused)) {
-        // The first setpoint is limited from where the robot is now.
-        lastSent_ = asOnTheWire(lastPose().value_or(engine::Pose{}));
+        // The first setpoint is limited from where the robot is now: a pose received since this
+        // state began, inside the workspace; anything else is no place to start from.
+        const auto pose = lastPose();
+        if (!pose || poseSeq_ == poseSeqAtState_) {
+          fault("no robot pose to start from", 0);
+          break;
+        }
+        if (auto w = checkWorkspace(config_.limits, *pose); !w) {
+          fault("the robot's pose is outside the workspace: " + w.error(), 0);
+          break;
+        }
+        lastSent_ = asOnTheWire(*pose);
         lastSentStamp_ = igtlSeconds(igtlTimestamp(igtlNow()));
+        lastSentSteady_ = steadySeconds();
         setState(RobotState::inserting, p.action == RobotAction::start ? "insertion started" : "insertion resumed");
       }
       break;
@@ -364,8 +448,10 @@ void IgtlRobotLink::linkLost(const std::string& why) {
   const RobotState s = state_.load();
   const double now = steadySeconds();
   pending_.clear();
+  const double latency = lastPoseAge(now);
+  clearPose();  // whatever comes after, this pose is no reference any more
   if (robotMayMove(s)) {
-    fault("link lost: " + why, lastPoseAge(now));
+    fault("link lost: " + why, latency);
   } else if (s == RobotState::connected || s == RobotState::stopped) {
     setState(RobotState::disconnected, "link lost: " + why);
   } else {

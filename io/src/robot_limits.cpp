@@ -11,7 +11,9 @@ engine::Status validate(const RobotLimits& l) {
   if (!(l.maxAngularSpeed > 0) || !std::isfinite(l.maxAngularSpeed)) {
     return engine::makeError("robot limits: max angular speed must be > 0");
   }
-  if (!(l.maxStepInterval > 0)) return engine::makeError("robot limits: max step interval must be > 0");
+  if (!(l.maxStepInterval > 0) || !std::isfinite(l.maxStepInterval)) {
+    return engine::makeError("robot limits: max step interval must be finite and > 0");
+  }
   if (!(l.safetyFactor > 0 && l.safetyFactor <= 1)) return engine::makeError("robot limits: safety factor must be in (0, 1]");
   if (!l.workspaceMin.allFinite() || !l.workspaceMax.allFinite() || (l.workspaceMin.array() >= l.workspaceMax.array()).any()) {
     return engine::makeError("robot limits: the workspace box needs finite min < max on every axis");

@@ -1,16 +1,29 @@
 #include "needlesteer/io/robot_link.hpp"
 
 #include <Eigen/Geometry>
+#include <cmath>
+
+#include "needlesteer/io/igtl_stream_parser.hpp"
 
 namespace needlesteer::io {
 
 engine::Status validate(const RobotLinkConfig& c) {
   if (auto s = validate(c.limits); !s) return s;
-  if (!(c.watchdogTimeout > 0)) return engine::makeError("robot link: watchdog timeout must be > 0");
+  if (!(c.watchdogTimeout > 0) || !std::isfinite(c.watchdogTimeout)) {
+    return engine::makeError("robot link: watchdog timeout must be finite and > 0");
+  }
   if (!(c.pollPeriod > 0) || c.pollPeriod > c.watchdogTimeout) {
     return engine::makeError("robot link: poll period must be > 0 and at most the watchdog timeout");
   }
-  if (!(c.ackTimeout > 0) || !(c.connectTimeout > 0)) return engine::makeError("robot link: timeouts must be > 0");
+  if (!(c.ackTimeout > 0) || !(c.connectTimeout > 0) || !std::isfinite(c.ackTimeout) || !std::isfinite(c.connectTimeout)) {
+    return engine::makeError("robot link: ACK and connect timeouts must be finite and > 0");
+  }
+  if (!(c.maxTrackingError >= 0) || !std::isfinite(c.maxTrackingError)) {
+    return engine::makeError("robot link: max tracking error must be finite and >= 0 (0: not checked)");
+  }
+  if (c.maxBodySize == 0 || c.maxBodySize > kIgtlMaxBodySizeCap) {
+    return engine::makeError("robot link: max body size must be 1 byte to 1 GiB");
+  }
   for (const std::string* name : {&c.targetDevice, &c.poseDevice, &c.statusDevice}) {
     if (name->empty() || name->size() > kIgtlDeviceNameSize) {
       return engine::makeError("robot link: device name '" + *name + "' must have 1 to 20 characters");

@@ -82,12 +82,12 @@ engine::Pose RobotSimServer::pose() const {
 
 std::vector<ReceivedTarget> RobotSimServer::receivedTargets() const {
   std::lock_guard lock(mutex_);
-  return targets_;
+  return {targets_.begin(), targets_.end()};
 }
 
 std::vector<std::string> RobotSimServer::commands() const {
   std::lock_guard lock(mutex_);
-  return commands_;
+  return {commands_.begin(), commands_.end()};
 }
 
 void RobotSimServer::run() {
@@ -109,6 +109,7 @@ void RobotSimServer::run() {
 void RobotSimServer::serve(IgtlChannel& client) {
   const double period = 1.0 / options_.rate;
   double next = steadySeconds();
+  double lastStep = next;
   int tick = 0;
   sendState(client, true);
   while (!quit_ && client.isOpen()) {
@@ -120,9 +121,12 @@ void RobotSimServer::serve(IgtlChannel& client) {
     for (const IgtlMessage& m : client.receive(wait)) handle(client, m);
     rejected_ += client.takeRejections().size();
     if (steadySeconds() < next) continue;
+    const double now = steadySeconds();
     next += period;
-    if (next < steadySeconds()) next = steadySeconds() + period;  // fell behind: no burst to catch up
-    step(period);
+    if (next < now) next = now + period;  // fell behind: no burst to catch up
+    // Move by the time that really passed: an early tick after a late one must not add a full period.
+    step(std::clamp(now - lastStep, 0.0, 2 * period));
+    lastStep = now;
     if (!silent_) sendState(client, ++tick % static_cast<int>(std::max(1.0, options_.rate)) == 0);
   }
 }
@@ -139,6 +143,7 @@ void RobotSimServer::handle(IgtlChannel& client, const IgtlMessage& m) {
     {
       std::lock_guard lock(mutex_);
       commands_.push_back(s->text);
+      if (commands_.size() > kKeptCommands) commands_.pop_front();
       if (commandValid(phase_, s->text, next)) {
         changed = next != phase_;
         phase_ = next;
@@ -160,7 +165,9 @@ void RobotSimServer::handle(IgtlChannel& client, const IgtlMessage& m) {
     }
     std::lock_guard lock(mutex_);
     targets_.push_back({poseFromMatrixMm(t->matrix), t->timestamp, phase_});
+    ++targetsReceived_;
     if (phase_ == "INSERTING") target_ = targets_.back().pose;
+    if (targets_.size() > kKeptTargets) targets_.pop_front();
   }
 }
 

@@ -70,6 +70,20 @@ TEST(IgtlStreamParser, AnOversizedBodyFailsTheStreamBeforeItIsBuffered) {
   EXPECT_EQ(parser.buffered(), 0u);
 }
 
+// A body size near 2^64 would wrap header + body in size_t and look "complete": whatever the options
+// allow, no body above 1 GiB is accepted.
+TEST(IgtlStreamParser, ABodySizeThatWouldWrapIsRefusedWhateverTheOptions) {
+  auto huge = test::handMessage(1, "IMAGE", "Big", {});
+  const std::uint64_t size = ~0ULL - 10;  // + 58 header bytes wraps to 47
+  for (int i = 0; i < 8; ++i) huge[42 + i] = static_cast<std::uint8_t>((size >> (8 * (7 - i))) & 0xFF);
+  IgtlStreamParser parser(IgtlParserOptions{~0ULL});
+  const auto bytes = concat({huge, transformBytes("A", 1)});
+  parser.feed(bytes.data(), bytes.size());
+  EXPECT_FALSE(parser.next());
+  EXPECT_TRUE(parser.failed());
+  EXPECT_NE(parser.failure().find("exceeds the limit of 1073741824"), std::string::npos) << parser.failure();
+}
+
 TEST(IgtlStreamParser, GarbageWhereAHeaderBelongsFailsTheStream) {
   std::vector<std::uint8_t> garbage(80, 0xFF);
   IgtlStreamParser parser;

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -456,6 +457,237 @@ TEST(Recording, BadFilesGiveErrorsNamingThem) {
   }
   ASSERT_FALSE(message.empty()) << "a damaged recording read without an error";
   EXPECT_NE(message.find(damaged), std::string::npos) << message;
+}
+
+// Random pixels: JPEG cannot compress them much, so each frame is large.
+CameraFrame noiseFrame(int w, int h, unsigned seed) {
+  CameraFrame f(w, h);
+  for (auto& b : f.bgr) {
+    seed = seed * 1664525u + 1013904223u;  // LCG (Numerical Recipes)
+    b = static_cast<std::uint8_t>(seed >> 24);
+  }
+  return f;
+}
+
+std::size_t droppedEventSum(const RecordingSamples& all) {
+  std::size_t sum = 0;
+  for (const auto& e : all.events)
+    if (e.kind == "dropped") sum += static_cast<std::size_t>(std::stoul(e.message));
+  return sum;
+}
+
+TEST(Recording, FullQueueDropsVideoFramesAndCountsThem) {
+  test::TempDir dir("recording_cap");
+  const std::string path = (dir / "cap.nsrec").string();
+  const CameraFrame big = noiseFrame(320, 320, 1);
+  RecordingWriterOptions options;
+  options.maxQueueBytes = 64 * 1024;
+  // The premise, from OpenCV: one such frame as JPEG is over the cap, so none can ever be queued.
+  ASSERT_GT(encodeJpeg(big).size(), options.maxQueueBytes);
+  SimulationStateSample huge;  // 3 x 3000 doubles = 72 KB, also over the cap
+  huge.needleNodes = Eigen::Matrix3Xd::Random(3, 3000);
+  std::size_t dropped = 0;
+  {
+    auto writer = RecordingWriter::create(path, {}, options);
+    ASSERT_TRUE(writer) << writer.error();
+    auto& w = **writer;
+    for (int i = 0; i < 40; ++i) {
+      w.add(EventSample{i * 1e-3, "note", std::to_string(i)});
+      w.add(VideoFrameSample{i * 1e-3, "top", i, big, ""});
+    }
+    w.add(huge);
+    ASSERT_TRUE(w.close()) << w.status().error();
+    dropped = w.dropped();
+  }
+  EXPECT_EQ(dropped, 41u);
+  auto reader = RecordingReader::open(path);
+  ASSERT_TRUE(reader) << reader.error();
+  auto all = reader->samples();
+  ASSERT_TRUE(all) << all.error();
+  EXPECT_TRUE(all->frames.empty());
+  EXPECT_TRUE(all->simulationStates.empty());
+  std::vector<std::string> notes;
+  for (const auto& e : all->events) {
+    if (e.kind == "note") notes.push_back(e.message);
+    if (e.kind == "dropped") {
+      EXPECT_NE(e.message.find("queue was full"), std::string::npos) << e.message;
+    }
+  }
+  ASSERT_EQ(notes.size(), 40u);
+  for (int i = 0; i < 40; ++i) EXPECT_EQ(notes[static_cast<std::size_t>(i)], std::to_string(i));
+  EXPECT_EQ(droppedEventSum(*all), 41u);
+  auto summary = reader->summary();
+  ASSERT_TRUE(summary) << summary.error();
+  EXPECT_EQ(summary->dropped, 41u);
+}
+
+TEST(Recording, FullQueueMakesRoomByDroppingQueuedFrames) {
+  test::TempDir dir("recording_evict");
+  const std::string path = (dir / "evict.nsrec").string();
+  RecordingWriterOptions options;
+  options.maxQueueBytes = 1 << 20;
+  options.commitInterval = std::chrono::milliseconds(100);
+  std::vector<CameraFrame> frames;
+  std::size_t frameBytes = 0;
+  for (unsigned i = 0; i < 10; ++i) {
+    frames.push_back(noiseFrame(160, 120, i + 1));
+    frameBytes += encodeJpeg(frames.back()).size();
+  }
+  SimulationStateSample sim;  // 3 x 40000 doubles = 960 KB: alone under the cap, with the frames over it
+  sim.needleNodes = Eigen::Matrix3Xd::Random(3, 40000);
+  ASSERT_LT(frameBytes, options.maxQueueBytes);
+  ASSERT_GT(frameBytes + 960000u, options.maxQueueBytes);
+  std::size_t dropped = 0;
+  {
+    auto writer = RecordingWriter::create(path, {}, options);
+    ASSERT_TRUE(writer) << writer.error();
+    for (int i = 0; i < 10; ++i)
+      (*writer)->add(VideoFrameSample{i * 1e-3, "top", i, frames[static_cast<std::size_t>(i)], ""});
+    (*writer)->add(sim);
+    ASSERT_TRUE((*writer)->close()) << (*writer)->status().error();
+    dropped = (*writer)->dropped();
+  }
+  // Whether the writer had taken the frames yet or not, the simulation state is kept: queued frames,
+  // never it, make room. Every frame is either in the file or counted.
+  auto reader = RecordingReader::open(path);
+  ASSERT_TRUE(reader) << reader.error();
+  auto all = reader->samples();
+  ASSERT_TRUE(all) << all.error();
+  ASSERT_EQ(all->simulationStates.size(), 1u);
+  EXPECT_EQ(all->simulationStates[0].needleNodes, sim.needleNodes);
+  EXPECT_EQ(all->frames.size() + dropped, 10u);
+  EXPECT_EQ(droppedEventSum(*all), dropped);
+  for (std::size_t i = 1; i < all->frames.size(); ++i)
+    EXPECT_LT(all->frames[i - 1].frameIndex, all->frames[i].frameIndex);
+  std::cout << "[          ] " << dropped << " of 10 queued frames dropped to make room\n";
+}
+
+TEST(Recording, BlockedDatabaseGivesAnErrorAndCountsTheRolledBackBatch) {
+  test::TempDir dir("recording_blocked");
+  const std::string path = (dir / "blocked.nsrec").string();
+  auto writer = RecordingWriter::create(path, {});
+  ASSERT_TRUE(writer) << writer.error();
+  auto& w = **writer;
+  // Another connection holds the write lock: the writer's inserts fail (SQLITE_BUSY after its timeout).
+  sqlite3* blocker = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &blocker), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(blocker, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
+  for (int i = 0; i < 10; ++i) w.add(EventSample{i * 1e-3, "note", "n"});
+  const auto flushed = w.flush();
+  EXPECT_FALSE(flushed);
+  if (!flushed) {
+    EXPECT_NE(flushed.error().find(path), std::string::npos) << flushed.error();
+  }
+  EXPECT_EQ(w.dropped(), 10u);  // the rolled-back batch
+  w.add(EventSample{0.02, "note", "after the error"});
+  EXPECT_EQ(w.dropped(), 11u);
+  sqlite3_exec(blocker, "ROLLBACK", nullptr, nullptr, nullptr);
+  sqlite3_close(blocker);
+  EXPECT_FALSE(w.close());
+  EXPECT_EQ(sqliteText(path, "SELECT count(*) FROM events"), "0");
+}
+
+TEST(Recording, FramesThatCannotBeEncodedAreDroppedWithTheirReason) {
+  test::TempDir dir("recording_badframe");
+  const std::string path = (dir / "badframe.nsrec").string();
+  CameraFrame mismatched;  // says 10 x 10 but has no pixels
+  mismatched.width = 10;
+  mismatched.height = 10;
+  const CameraFrame tooWide(70000, 1);  // over JPEG's 65535 pixels a side (ITU-T T.81); OpenCV throws
+  {
+    auto writer = RecordingWriter::create(path, {});
+    ASSERT_TRUE(writer) << writer.error();
+    auto& w = **writer;
+    w.add(VideoFrameSample{0.001, "top", 5, mismatched, ""});
+    w.add(VideoFrameSample{0.002, "wide", 7, tooWide, ""});
+    w.add(VideoFrameSample{0.003, "top", 8, gradientFrame(32, 24), ""});
+    ASSERT_TRUE(w.close()) << w.status().error();
+    EXPECT_EQ(w.dropped(), 2u);
+  }
+  auto reader = RecordingReader::open(path);
+  ASSERT_TRUE(reader) << reader.error();
+  auto all = reader->samples();
+  ASSERT_TRUE(all) << all.error();
+  ASSERT_EQ(all->frames.size(), 1u);
+  EXPECT_EQ(all->frames[0].frameIndex, 8);
+  std::string messages;
+  for (const auto& e : all->events)
+    if (e.kind == "dropped") messages += e.message + "\n";
+  EXPECT_EQ(droppedEventSum(*all), 2u);
+  EXPECT_NE(messages.find("frame 5 of camera 'top': 0 bytes of pixels for 10 x 10"), std::string::npos)
+      << messages;
+  EXPECT_NE(messages.find("frame 7 of camera 'wide'"), std::string::npos) << messages;
+  std::cout << "[          ] " << messages;
+}
+
+TEST(Recording, StaleWalBesideAMissingFileIsNotReplayed) {
+  test::TempDir dir("recording_stale");
+  const std::string first = (dir / "first.nsrec").string();
+  const std::string second = (dir / "second.nsrec").string();
+  auto writer = RecordingWriter::create(first, {});
+  ASSERT_TRUE(writer) << writer.error();
+  for (int i = 0; i < 50; ++i) (*writer)->add(EventSample{i * 1e-3, "note", "stale"});
+  ASSERT_TRUE((*writer)->flush());
+  // A crashed recording's WAL and SHM, left beside a file name that no longer has its main file.
+  std::filesystem::copy_file(first + "-wal", second + "-wal");
+  std::filesystem::copy_file(first + "-shm", second + "-shm");
+  ASSERT_TRUE((*writer)->close());
+  {
+    auto fresh = RecordingWriter::create(second, {});
+    ASSERT_TRUE(fresh) << fresh.error();
+    (*fresh)->add(EventSample{0.5, "note", "fresh"});
+    ASSERT_TRUE((*fresh)->close());
+  }
+  EXPECT_EQ(sqliteText(second, "SELECT count(*) FROM events"), "1");
+  EXPECT_EQ(sqliteText(second, "SELECT message FROM events"), "fresh");
+  EXPECT_EQ(sqliteText(second, "PRAGMA integrity_check"), "ok");
+}
+
+TEST(Recording, NodeCountsThatDoNotMatchTheirBlobAreADamagedFile) {
+  test::TempDir dir("recording_nodes");
+  const std::string path = (dir / "nodes.nsrec").string();
+  {
+    auto writer = RecordingWriter::create(path, {});
+    ASSERT_TRUE(writer) << writer.error();
+    SimulationStateSample sim;
+    sim.needleNodes = Eigen::Matrix3Xd::Random(3, 4);
+    (*writer)->add(sim);
+    ASSERT_TRUE((*writer)->close());
+  }
+  for (const char* count : {"4000000000000", "-1", "5"}) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    const std::string sql = std::string("UPDATE simulation_states SET needle_nodes = ") + count;
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+    auto reader = RecordingReader::open(path);
+    ASSERT_TRUE(reader) << reader.error();
+    auto all = reader->samples();
+    ASSERT_FALSE(all) << count;
+    EXPECT_NE(all.error().find(path), std::string::npos) << all.error();
+    std::string expected = "damaged file: ";
+    expected += count;
+    expected += " needle nodes but 96 bytes";
+    EXPECT_NE(all.error().find(expected), std::string::npos) << all.error();
+  }
+}
+
+TEST(Recording, CloseAndFlushFromSeveralThreadsAtOnce) {
+  test::TempDir dir("recording_close");
+  const std::string path = (dir / "close.nsrec").string();
+  auto writer = RecordingWriter::create(path, {});
+  ASSERT_TRUE(writer) << writer.error();
+  auto& w = **writer;
+  for (int i = 0; i < 200; ++i) w.add(EventSample{i * 1e-3, "note", "n"});
+  std::vector<std::thread> threads;
+  std::vector<int> ok(4, 0);
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back(
+        [&, t] { ok[static_cast<std::size_t>(t)] = t % 2 ? bool(w.close()) : bool(w.flush()); });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(ok, std::vector<int>(4, 1));
+  EXPECT_EQ(w.dropped(), 0u);
+  EXPECT_EQ(sqliteText(path, "SELECT count(*) FROM events"), "200");
 }
 
 }  // namespace

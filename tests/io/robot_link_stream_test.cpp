@@ -40,7 +40,8 @@ struct Peer {
   std::vector<std::uint8_t> pose(double xMm, int version = 1) {
     Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
     m(0, 3) = xMm;
-    auto b = *encodeTransform({config.poseDevice, m, 0});
+    // Stamped now, as a live controller does: only a pose whose timestamp advances feeds the watchdog.
+    auto b = *encodeTransform({config.poseDevice, m, igtlNow()});
     if (version == 1) return b;
     const std::vector<std::uint8_t> content(b.begin() + 58, b.end());
     return test::handMessage(2, "TRANSFORM", config.poseDevice, test::version2Body(content, 5, {{"Status", "OK"}}));

@@ -90,13 +90,14 @@ TEST(RobotLink, TheWholeSessionAgainstTheSimulatedRobot) {
   ASSERT_TRUE(test::waitFor([&] { return rig.server->phase() == "STOPPED"; }, 1000ms));
   ASSERT_TRUE(rig.act(RobotAction::initialize, RobotState::ready));
   ASSERT_TRUE(rig.act(RobotAction::stop, RobotState::stopped));
-  ASSERT_TRUE(rig.act(RobotAction::disconnect, RobotState::disconnected));
-  const auto cmds = rig.server->commands();
-  EXPECT_EQ(cmds, (std::vector<std::string>{"START_UP", "START_INSERTION", "PAUSE", "RESUME", "STOP", "START_UP", "STOP"}));
   // The pose that came back is the simulated robot's, through the wire.
   const auto pose = rig.link->lastPose();
   ASSERT_TRUE(pose);
   EXPECT_NEAR(pose->position.x(), rig.server->pose().position.x(), 1e-6);
+  ASSERT_TRUE(rig.act(RobotAction::disconnect, RobotState::disconnected));
+  EXPECT_FALSE(rig.link->lastPose());  // no pose outlives its connection
+  const auto cmds = rig.server->commands();
+  EXPECT_EQ(cmds, (std::vector<std::string>{"START_UP", "START_INSERTION", "PAUSE", "RESUME", "STOP", "START_UP", "STOP"}));
   int acks = 0;
   for (const auto& e : rig.events) acks += e.kind == RobotEventKind::acknowledged;
   EXPECT_EQ(acks, 7);

@@ -28,7 +28,8 @@ class IgtlChannel {
                                                               double timeoutSeconds, IgtlParserOptions options = {});
 
   bool isOpen() const { return fd_ >= 0; }
-  // Sends a whole message or fails (and closes) after the timeout.
+  // Sends a whole message or fails (and closes) after the timeout. A caller that also runs a watchdog
+  // passes a timeout well under it (the robot link: half its watchdog timeout).
   engine::Status send(const std::vector<std::uint8_t>& bytes, double timeoutSeconds = 0.5);
   // Waits up to the timeout for bytes, then returns the whole messages received (receivedAt set).
   // When the peer closed, the stream went out of step or a message was too big, the channel is

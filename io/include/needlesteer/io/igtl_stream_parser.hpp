@@ -17,6 +17,10 @@
 
 namespace needlesteer::io {
 
+// No body is ever accepted above this, whatever the options say: it keeps header + body within
+// size_t on every platform and a buffer within reason.
+inline constexpr std::uint64_t kIgtlMaxBodySizeCap = 1ULL << 30;  // 1 GiB
+
 struct IgtlParserOptions {
   std::uint64_t maxBodySize = 16u << 20;  // 16 MiB: no message NeedleSteer reads comes near it
 };

@@ -27,6 +27,8 @@ struct RecordingSummary {
   // The message of the last "status" event, or else the status of the last controller state, or else
   // "empty" when the recording holds neither.
   std::string status = "empty";
+  // Samples the writer could not record (its "dropped" events: queue full, bad frames).
+  std::size_t dropped = 0;
 };
 
 // Everything recorded in a time range.

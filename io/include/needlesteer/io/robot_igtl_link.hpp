@@ -6,7 +6,8 @@
 //  - from the robot: TRANSFORM config.poseDevice (its current pose, streamed) and STATUS.
 // A worker thread owns the socket; the watchdog runs on it: no pose for watchdogTimeout while the
 // robot may move (ready, inserting, paused) → fault and a STOP to the robot. A closed link in those
-// states is a fault at once.
+// states is a fault at once, and so is a failed send of STOP or EMERGENCY. Only a pose whose header
+// timestamp advanced feeds the watchdog (a frozen controller re-sending its last pose trips it).
 #include <atomic>
 #include <deque>
 #include <map>
@@ -63,6 +64,8 @@ class IgtlRobotLink final : public RobotLink {
   void push(RobotEvent e);
   void fault(const std::string& why, double latency);
   double lastPoseAge(double now) const;
+  double sendTimeout() const { return config_.watchdogTimeout / 2; }
+  void clearPose();
 
   const RobotLinkConfig config_;
   std::atomic<RobotState> state_{RobotState::disconnected};
@@ -80,10 +83,16 @@ class IgtlRobotLink final : public RobotLink {
   std::unique_ptr<IgtlChannel> channel_;
   std::map<std::uint64_t, Pending> pending_;
   std::uint64_t nextId_ = 1;
-  double lastPoseAt_ = 0;       // steady clock
+  double lastPoseAt_ = 0;       // steady clock: receipt of the last pose whose timestamp advanced
+  double lastPoseStamp_ = 0;    // that pose's header timestamp [s since 1970]
+  // Poses counted in stream order, so that "a pose since this state began" holds for a pose that
+  // followed the ACK which began it, even within one received batch.
+  std::uint64_t poseSeq_ = 0;
+  std::uint64_t poseSeqAtState_ = 0;
   double watchFrom_ = 0;        // steady clock: when the watched state began
   engine::Pose lastSent_;       // as the robot reads it (float32 mm)
   double lastSentStamp_ = 0;    // wire timestamp [s since 1970]
+  double lastSentSteady_ = 0;   // steady clock at that send: the clamp's interval comes from here
   std::thread worker_;
 };
 

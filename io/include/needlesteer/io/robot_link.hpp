@@ -31,6 +31,9 @@ struct RobotLinkConfig {
   double ackTimeout = 1.0;       // s for an ACK_<id> to come back
   double connectTimeout = 2.0;   // s
   std::uint64_t maxBodySize = 16u << 20;
+  // m: while inserting, a reported pose farther than this from the last sent setpoint → fault (the
+  // robot does not follow). 0: not checked.
+  double maxTrackingError = 0;
 };
 engine::Status validate(const RobotLinkConfig& config);
 

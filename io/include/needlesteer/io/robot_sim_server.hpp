@@ -7,6 +7,7 @@
 // back every target it received; it can also drop its client or go silent to provoke faults.
 #include <atomic>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -63,8 +64,13 @@ class RobotSimServer {
   bool clientConnected() const { return connected_.load(); }
   std::string phase() const;
   engine::Pose pose() const;
+  // The latest kKeptTargets targets and kKeptCommands commands, oldest first (a long session must not
+  // grow them without bound).
+  static constexpr std::size_t kKeptTargets = 20000;
+  static constexpr std::size_t kKeptCommands = 1000;
   std::vector<ReceivedTarget> receivedTargets() const;
   std::vector<std::string> commands() const;  // command texts in the order received
+  std::uint64_t targetsReceived() const { return targetsReceived_.load(); }  // all of them, kept or not
   std::uint64_t rejectedMessages() const { return rejected_.load(); }
   std::uint64_t posesSent() const { return posesSent_.load(); }
 
@@ -80,12 +86,12 @@ class RobotSimServer {
   std::unique_ptr<IgtlListener> listener_;
   std::uint16_t port_;
   std::atomic<bool> quit_{false}, drop_{false}, silent_{false}, connected_{false};
-  std::atomic<std::uint64_t> rejected_{0}, posesSent_{0};
+  std::atomic<std::uint64_t> rejected_{0}, posesSent_{0}, targetsReceived_{0};
   mutable std::mutex mutex_;
   std::string phase_ = "IDLE";
   engine::Pose pose_, target_;
-  std::vector<ReceivedTarget> targets_;
-  std::vector<std::string> commands_;
+  std::deque<ReceivedTarget> targets_;
+  std::deque<std::string> commands_;
   std::thread thread_;
 };
 
