@@ -369,8 +369,8 @@ void SceneView::resetCamera() {
   camera->SetPosition(-0.45, -1.0, 1.1);
   camera->SetFocalPoint(0, 0, 0);
   camera->SetViewUp(0, 0, 1);
+  // The bounding sphere fits the view whatever its aspect ratio: the whole scene shows, none of it cut.
   renderer_->ResetCamera();
-  camera->Zoom(1.3);
   renderer_->ResetCameraClippingRange();
   render();
 }
