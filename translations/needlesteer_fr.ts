@@ -178,8 +178,8 @@
         <translation>Cette étape arrive avec le ticket n° 7 (guidage avec le robot et le localisateur ; relecture des enregistrements).</translation>
     </message>
     <message>
-        <source>Placement: click in a slice to add a point; drag a point to move it.</source>
-        <translation>Placement : cliquez dans une coupe pour ajouter un point ; faites glisser un point pour le déplacer.</translation>
+        <source>Placement: click in a slice or on the foam in 3D to add a point; drag a point in a slice to move it.</source>
+        <translation>Placement : cliquez dans une coupe ou sur la mousse en 3D pour ajouter un point ; faites glisser un point dans une coupe pour le déplacer.</translation>
     </message>
     <message>
         <source>Placement off: clicks move the cursor.</source>

@@ -1,11 +1,15 @@
 // SceneView (3D) on the demo phantom under Xvfb (Mesa llvmpipe): volume rendering, markers, trajectory,
-// crosshair and the tet mesh coloured by a per-element value, each checked in the rendered frame.
+// crosshair and the tet mesh coloured by a per-element value, each checked in the rendered frame; and
+// placement by a click on the foam in 3D.
 #include <QApplication>
+#include <QSignalSpy>
 #include <QSurfaceFormat>
 #include <QTest>
 #include <QVTKOpenGLNativeWidget.h>
 #include <cmath>
 #include <memory>
+#include <vtkCamera.h>
+#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkSmartVolumeMapper.h>
 #include <vtkVolume.h>
@@ -14,6 +18,8 @@
 #include "needlesteer/ui/scene_view.hpp"
 #include "needlesteer/ui/view_sampling.hpp"
 #include "phantom_fixture.hpp"
+
+Q_DECLARE_METATYPE(Eigen::Vector3d)
 
 using needlesteer::io::Phantom;
 using needlesteer::io::Volume;
@@ -178,6 +184,75 @@ class SceneViewTest : public QObject {
         stillBlue += c.blue() > c.red() + 80 && c.blue() > c.green() + 40;
       }
     QVERIFY2(stillBlue < bluePixels / 20, qPrintable(QString::number(stillBlue)));
+  }
+
+  // A click on the top face of the box mesh, where VTK's own world → display conversion puts a point of that
+  // face, gives back that point (LPS mm), on the face of the phantom's ground truth.
+  void clickOnTheFoamPlacesAPointOnItsTopFace() {
+    const Phantom& ph = phantom();
+    auto mesh = needlesteer::io::boxTetMesh(ph.truth.foamMin, ph.truth.foamMax);
+    QVERIFY(mesh);
+    SceneView view;
+    view.resize(640, 480);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    view.showTetMesh(mesh.value());
+    view.showMarkers({Eigen::Vector3d(100, 50, ph.truth.foamMax[2] + 1.0)});  // not pickable, elsewhere
+    view.resetCamera();
+    view.grabFrame();  // renders: the camera and window size are current
+
+    const double top = ph.truth.foamMax[2];
+    vtkRenderer* renderer = view.renderer();
+    QWidget* widget = view.renderWidget();
+    qRegisterMetaType<Eigen::Vector3d>();
+    QSignalSpy spy(&view, &SceneView::pointClicked);
+    // The middle of the top face and two points near its corners (left/right, front/back in the frame).
+    const auto onTop = [&](double fx, double fy) {
+      return Eigen::Vector3d(ph.truth.foamMin[0] + fx * (ph.truth.foamMax[0] - ph.truth.foamMin[0]),
+                             ph.truth.foamMin[1] + fy * (ph.truth.foamMax[1] - ph.truth.foamMin[1]), top);
+    };
+    const std::vector<Eigen::Vector3d> targets{{60, 30, top}, onTop(0.1, 0.15), onTop(0.9, 0.85)};
+    for (const Eigen::Vector3d& target : targets) {
+      QVERIFY(target.x() > ph.truth.foamMin[0] && target.x() < ph.truth.foamMax[0]);
+      QVERIFY(target.y() > ph.truth.foamMin[1] && target.y() < ph.truth.foamMax[1]);
+      renderer->SetWorldPoint(target.x(), target.y(), target.z(), 1.0);
+      renderer->WorldToDisplay();
+      double display[3];
+      renderer->GetDisplayPoint(display);
+      // VTK's display y runs up from the bottom row in device pixels; Qt's runs down in logical pixels.
+      const double ratio = widget->devicePixelRatioF();
+      const int heightPx = renderer->GetRenderWindow()->GetSize()[1];
+      const QPoint qtPos(qRound(display[0] / ratio), qRound((heightPx - 1 - display[1]) / ratio));
+      QVERIFY(widget->rect().contains(qtPos));
+
+      view.setPlacementEnabled(false);
+      QTest::mouseClick(widget, Qt::LeftButton, {}, qtPos);
+      QCOMPARE(spy.count(), 0);  // placement off: the click is the camera's
+
+      view.setPlacementEnabled(true);
+      QTest::mouseClick(widget, Qt::LeftButton, {}, qtPos);
+      QCOMPARE(spy.count(), 1);
+      const auto p = spy.takeFirst().at(0).value<Eigen::Vector3d>();
+      qInfo("clicked at Qt (%d, %d), display (%.2f, %.2f); picked (%.3f, %.3f, %.3f) mm for (%.0f, %.0f, %.0f)",
+            qtPos.x(), qtPos.y(), display[0], display[1], p.x(), p.y(), p.z(), target.x(), target.y(), target.z());
+      QVERIFY2((p - target).norm() < 0.5, qPrintable(QString::number((p - target).norm())));
+      QVERIFY2(std::abs(p.z() - top) < 0.1, qPrintable(QString::number(p.z())));
+    }
+
+    // Beside the block there is nothing to pick: no point.
+    QTest::mouseClick(widget, Qt::LeftButton, {}, QPoint(2, 2));
+    QCOMPARE(spy.count(), 0);
+    // A drag across the block turns the camera; it places nothing.
+    const QPoint middle = widget->rect().center();
+    double before[3], after[3];
+    renderer->GetActiveCamera()->GetPosition(before);
+    QTest::mousePress(widget, Qt::LeftButton, {}, middle);
+    QTest::mouseMove(widget, middle + QPoint(40, 10));
+    QTest::mouseRelease(widget, Qt::LeftButton, {}, middle + QPoint(40, 10));
+    QCOMPARE(spy.count(), 0);
+    renderer->GetActiveCamera()->GetPosition(after);
+    QVERIFY2(std::hypot(after[0] - before[0], after[1] - before[1], after[2] - before[2]) > 1.0,
+             "the drag did not reach VTK's camera interaction");
   }
 };
 

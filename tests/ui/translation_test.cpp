@@ -1,5 +1,8 @@
 // The French translation is embedded, loaded for a French locale and used by the main window.
 #include <QApplication>
+#include <QDialogButtonBox>
+#include <QFileInfo>
+#include <QLibraryInfo>
 #include <QMenuBar>
 #include <QPushButton>
 #include <QSurfaceFormat>
@@ -34,6 +37,16 @@ class TranslationTest : public QObject {
     QCOMPARE(needlesteer::ui::stepTitle(Step::Plan), QStringLiteral("4  Planifier"));
     QCOMPARE(w.planPanel()->fromThreadButton()->text(), QStringLiteral("Trajectoire issue du fil"));
     QCOMPARE(w.segmentPanel()->segmentButton()->text(), QStringLiteral("Segmenter la mousse, le fil et les marqueurs"));
+  }
+  // Qt's own standard buttons follow, from Qt's French translation (its text from Qt's translators, not ours).
+  void qtStandardButtonsAreFrenchToo() {
+    const QString qm = QLibraryInfo::location(QLibraryInfo::TranslationsPath) + QStringLiteral("/qtbase_fr.qm");
+    if (!QFileInfo::exists(qm))
+      QSKIP(qPrintable(QStringLiteral("%1 is not installed (Debian: qttranslations5-l10n)").arg(qm)));
+    QCOMPARE(needlesteer::ui::installTranslation(*qApp, QLocale(QLocale::French, QLocale::France)), QStringLiteral("fr"));
+    QDialogButtonBox box(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+    // The platform theme decides whether the button has a mnemonic ("&Annuler" under GNOME).
+    QCOMPARE(box.button(QDialogButtonBox::Cancel)->text().remove(QLatin1Char('&')), QStringLiteral("Annuler"));
   }
 };
 

@@ -198,6 +198,8 @@ void MainWindow::createViews() {
       planPanel_->selectPoint(index);
     });
   }
+  // The 3D view places points as the slices do: a click on the foam, the same undoable command.
+  connect(sceneView_, &SceneView::pointClicked, this, &MainWindow::placePoint);
   connect(stepList_, &QListWidget::currentRowChanged, this, [this](int row) {
     if (row < 0 || row >= static_cast<int>(kSteps.size())) return;
     if (!goToStep(kSteps[static_cast<size_t>(row)])) {
@@ -244,7 +246,8 @@ void MainWindow::createPanels() {
   connect(planPanel_, &PlanPanel::fromThreadRequested, this, &MainWindow::planFromThread);
   connect(planPanel_, &PlanPanel::placementToggled, this, [this](bool on) {
     for (SliceView* v : slices_) v->setPlacementEnabled(on);
-    statusBar()->showMessage(on ? tr("Placement: click in a slice to add a point; drag a point to move it.")
+    sceneView_->setPlacementEnabled(on);
+    statusBar()->showMessage(on ? tr("Placement: click in a slice or on the foam in 3D to add a point; drag a point in a slice to move it.")
                                 : tr("Placement off: clicks move the cursor."),
                              6000);
   });
@@ -444,6 +447,7 @@ bool MainWindow::goToStep(Step step) {
   }
   const bool plan = step == Step::Plan;
   for (SliceView* v : slices_) v->setPlacementEnabled(plan && planPanel_->placementMode());
+  sceneView_->setPlacementEnabled(plan && planPanel_->placementMode());
   if (step == Step::Segment && !document_->hasSegmentation()) previewThresholds();
   refreshScene();
   refreshSteps();

@@ -1,11 +1,14 @@
 #include "needlesteer/ui/scene_view.hpp"
 
+#include <QEvent>
+#include <QMouseEvent>
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkActor.h>
 #include <vtkAxesActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCellPicker.h>
 #include <vtkCellData.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkCubeSource.h>
@@ -63,6 +66,7 @@ vtkSmartPointer<vtkActor> sphereActor(const std::vector<Eigen::Vector3d>& mm, do
   auto actor = vtkSmartPointer<vtkActor>::New();
   actor->SetMapper(mapper);
   setColour(actor, colour);
+  actor->PickableOff();  // placement picks the foam, never a marker or control point in front of it
   return actor;
 }
 
@@ -87,6 +91,7 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent) {
   axes_->SetViewport(0.0, 0.0, 0.18, 0.18);
   axes_->SetEnabled(1);
   axes_->InteractiveOff();
+  vtkWidget_->installEventFilter(this);
 }
 
 SceneView::~SceneView() = default;
@@ -96,6 +101,50 @@ vtkRenderer* SceneView::renderer() const { return renderer_; }
 vtkVolume* SceneView::volumeProp() const { return volume_; }
 
 void SceneView::render() { renderWindow_->Render(); }
+
+QWidget* SceneView::renderWidget() const { return vtkWidget_; }
+
+void SceneView::setPlacementEnabled(bool enabled) { placement_ = enabled; }
+
+std::optional<Eigen::Vector3d> SceneView::pickAt(double displayX, double displayY) const {
+  auto picker = vtkSmartPointer<vtkCellPicker>::New();
+  picker->PickFromListOn();
+  for (const auto& [name, prop] : surfaces_) picker->AddPickList(prop);
+  if (tetMesh_) picker->AddPickList(tetMesh_);
+  if (volume_) picker->AddPickList(volume_);
+  for (const auto& prop : demo_) picker->AddPickList(prop);
+  if (!picker->Pick(displayX, displayY, 0.0, renderer_)) return std::nullopt;
+  Eigen::Vector3d p;
+  picker->GetPickPosition(p.data());
+  if (!p.allFinite()) return std::nullopt;
+  return p;  // the scene is drawn in LPS mm
+}
+
+// In placement mode a left click (press and release without a drag) places a point; a left drag still turns
+// the camera, so the user can look around without leaving placement.
+bool SceneView::eventFilter(QObject* watched, QEvent* event) {
+  if (watched != vtkWidget_ || !placement_) return QWidget::eventFilter(watched, event);
+  const auto type = event->type();
+  if (type != QEvent::MouseButtonPress && type != QEvent::MouseButtonRelease) return QWidget::eventFilter(watched, event);
+  const auto* mouse = static_cast<QMouseEvent*>(event);
+  if (mouse->button() != Qt::LeftButton) return QWidget::eventFilter(watched, event);
+  if (type == QEvent::MouseButtonPress) {
+    pressPos_ = mouse->localPos();
+    pressed_ = true;
+  } else if (pressed_) {
+    pressed_ = false;
+    constexpr double kClickSlopPx = 3.0;  // more than this between press and release is a drag
+    if ((mouse->localPos() - pressPos_).manhattanLength() <= kClickSlopPx) {
+      // Qt: logical pixels, y down; VTK: device pixels, y up (as QVTKInteractorAdapter converts them).
+      const double ratio = vtkWidget_->devicePixelRatioF();
+      const int* size = renderWindow_->GetSize();
+      const double x = mouse->localPos().x() * ratio;
+      const double y = size[1] - mouse->localPos().y() * ratio - 1.0;
+      if (const auto p = pickAt(x, y)) emit pointClicked(*p);
+    }
+  }
+  return QWidget::eventFilter(watched, event);  // VTK sees the click too: without a drag it moves nothing
+}
 
 bool SceneView::caseEmpty() const {
   return !volume_ && surfaces_.empty() && !tetMesh_ && !markers_ && !trajectory_ && !controlPoints_ && demo_.empty();
@@ -159,6 +208,7 @@ void SceneView::showDemoScene() {
   needleActor->SetMapper(needleMapper);
   needleActor->GetProperty()->SetColor(0.30, 0.34, 0.38);
   needleActor->GetProperty()->SetSpecular(0.6);
+  needleActor->PickableOff();
   renderer_->AddActor(needleActor);
   demo_.push_back(needleActor);
 
@@ -321,6 +371,7 @@ void SceneView::showTrajectory(const std::vector<Eigen::Vector3d>& mm, const std
     // Flat colour: the trajectory keeps its colour whatever the lighting, so it reads at a glance.
     actor->GetProperty()->SetAmbient(0.6);
     actor->GetProperty()->SetDiffuse(0.4);
+    actor->PickableOff();
     setProp(trajectory_, actor);
   } else {
     setProp(trajectory_, nullptr);

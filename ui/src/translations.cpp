@@ -1,6 +1,7 @@
 #include "needlesteer/ui/translations.hpp"
 
 #include <QCoreApplication>
+#include <QLibraryInfo>
 #include <QSettings>
 #include <QTranslator>
 
@@ -17,6 +18,15 @@ QString installTranslation(QCoreApplication& app, const QLocale& locale) {
     return {};
   }
   app.installTranslator(translator);
+  // Qt's own strings (standard dialog buttons, file dialogs) in the same language, where the system has them
+  // (Debian: qttranslations5-l10n).
+  auto* qtTranslator = new QTranslator(&app);
+  if (qtTranslator->load(locale, QStringLiteral("qtbase"), QStringLiteral("_"),
+                         QLibraryInfo::location(QLibraryInfo::TranslationsPath))) {
+    app.installTranslator(qtTranslator);
+  } else {
+    delete qtTranslator;
+  }
   return locale.name().section(QLatin1Char('_'), 0, 0);
 }
 

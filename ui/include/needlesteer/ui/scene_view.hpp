@@ -6,10 +6,12 @@
 #include <Eigen/Core>
 #include <QColor>
 #include <QImage>
+#include <QPointF>
 #include <QString>
 #include <QWidget>
 #include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 #include <vtkSmartPointer.h>
 
@@ -66,6 +68,23 @@ class SceneView : public QWidget {
   vtkRenderer* renderer() const;
   vtkVolume* volumeProp() const;
 
+  // When on, a left click (no drag) picks the foam (surfaces, tet mesh, volume) under the mouse and emits
+  // pointClicked; a left drag still turns the camera. When off, the mouse only drives the camera.
+  void setPlacementEnabled(bool enabled);
+  bool placementEnabled() const { return placement_; }
+  // The point (LPS mm) of the shown surfaces, tet mesh or volume under a display position (VTK's
+  // display coordinates: pixels from the bottom left of the render window), or nothing there.
+  // Markers, trajectory, control points and crosshair are not picked.
+  std::optional<Eigen::Vector3d> pickAt(double displayX, double displayY) const;
+  // The render widget (mouse events go to it).
+  QWidget* renderWidget() const;
+
+ signals:
+  void pointClicked(const Eigen::Vector3d& lpsMm);
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
   static constexpr double kMarkerRadiusMm = 1.0;
   static constexpr double kTrajectoryRadiusMm = 0.6;
   static constexpr double kControlPointRadiusMm = 1.5;
@@ -90,6 +109,9 @@ class SceneView : public QWidget {
   vtkSmartPointer<vtkProp> controlPoints_;
   vtkSmartPointer<vtkProp> crosshair_;
   std::vector<vtkSmartPointer<vtkProp>> demo_;
+  bool placement_ = false;
+  bool pressed_ = false;  // a left press seen in placement mode, not yet released
+  QPointF pressPos_;
 };
 
 }  // namespace needlesteer::ui
