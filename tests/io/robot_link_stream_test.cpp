@@ -5,38 +5,15 @@
 
 #include <chrono>
 
-#include "igtl_test_support.hpp"
-#include "needlesteer/io/igtl_channel.hpp"
-#include "needlesteer/io/robot_igtl_link.hpp"
+#include "robot_link_peer.hpp"
 
 namespace needlesteer::io {
 namespace {
 
 using namespace std::chrono_literals;
 
-struct Peer {
-  std::unique_ptr<IgtlListener> listener;
-  std::unique_ptr<IgtlChannel> robot;  // our side of the connection, as the robot
-  std::unique_ptr<IgtlRobotLink> link;
-  std::vector<RobotEvent> events;
-  RobotLinkConfig config;
-
-  explicit Peer(RobotLinkConfig c = {}) : config(c) {
-    listener = std::move(IgtlListener::listen(0)).value();
-    config.port = listener->port();
-    link = std::move(IgtlRobotLink::create(config)).value();
-    EXPECT_TRUE(link->request(RobotAction::connect));
-    robot = listener->accept(2.0);
-    EXPECT_TRUE(robot);
-    EXPECT_TRUE(until([&] { return link->state() == RobotState::connected; }));
-  }
-  bool until(const std::function<bool()>& done, std::chrono::milliseconds t = 2000ms) {
-    return test::waitFor([&] {
-      for (auto& e : link->pollEvents()) events.push_back(std::move(e));
-      return done();
-    }, t);
-  }
-  void send(const std::vector<std::uint8_t>& bytes) { ASSERT_TRUE(robot->send(bytes)); }
+struct Peer : test::LinkPeer {
+  using LinkPeer::LinkPeer;
   std::vector<std::uint8_t> pose(double xMm, int version = 1) {
     Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
     m(0, 3) = xMm;
