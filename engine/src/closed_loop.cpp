@@ -420,6 +420,33 @@ struct PhaseSamples {
 
 using Clock = std::chrono::steady_clock;
 
+// The controller's next command (Algorithm 1), its wall clock added to `controllerSeconds`.
+Result<CommandReport> timedCommand(Loop& L, int k, double& controllerSeconds) {
+  const auto t0 = Clock::now();
+  auto r = L.ctl->command();
+  controllerSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  if (!r) return makeError("controller, command " + std::to_string(k) + ": " + r.error());
+  return r;
+}
+
+// The run's outcome, the same for both loop modes: the controller's last status, unless the plant (or
+// the robot thread) failed or the observer cancelled.
+void conclude(Loop& L, ControllerStatus status, const std::string& failure, int commands, double controllerSeconds,
+              const PhaseSamples& phases, Clock::time_point wall0) {
+  ClosedLoopReport& rep = L.rep;
+  rep.wallSeconds = std::chrono::duration<double>(Clock::now() - wall0).count();
+  rep.commands = commands;
+  rep.status = failure.empty() ? toString(status) : "plant_failed";
+  if (!failure.empty()) rep.message = failure;
+  if (status == ControllerStatus::progressing && rep.message.empty()) rep.message = "max_commands reached";
+  if (L.cancelled) {
+    rep.status = "cancelled";
+    rep.message = "cancelled by the caller";
+  }
+  rep.commandsPerSecond = controllerSeconds > 0 ? commands / controllerSeconds : 0.0;
+  phases.write(rep);
+}
+
 // Steps 1–3 of the header in turn: deterministic.
 Status runSynchronous(Loop& L) {
   const Scenario& scenario = L.scenario;
@@ -434,10 +461,8 @@ Status runSynchronous(Loop& L) {
   std::string plantFailed;
   const auto wall0 = Clock::now();
   for (int k = 0; k < scenario.maxCommands; ++k) {
-    const auto t0 = Clock::now();
-    auto r = L.ctl->command();
-    controllerSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    if (!r) return makeError("controller, command " + std::to_string(k) + ": " + r.error());
+    auto r = timedCommand(L, k, controllerSeconds);
+    if (!r) return makeError(r.error());
     status = r->status;
     if (status != ControllerStatus::progressing) {
       rep.message = r->message;
@@ -475,17 +500,7 @@ Status runSynchronous(Loop& L) {
     L.record(s, *ps);
     if (L.cancelled) break;
   }
-  rep.wallSeconds = std::chrono::duration<double>(Clock::now() - wall0).count();
-  rep.commands = static_cast<int>(rep.samples.size());
-  rep.status = plantFailed.empty() ? toString(status) : "plant_failed";
-  if (!plantFailed.empty()) rep.message = plantFailed;
-  if (status == ControllerStatus::progressing && rep.message.empty()) rep.message = "max_commands reached";
-  if (L.cancelled) {
-    rep.status = "cancelled";
-    rep.message = "cancelled by the caller";
-  }
-  rep.commandsPerSecond = controllerSeconds > 0 ? rep.commands / controllerSeconds : 0.0;
-  phases.write(rep);
+  conclude(L, status, plantFailed, static_cast<int>(rep.samples.size()), controllerSeconds, phases, wall0);
   return {};
 }
 
@@ -641,10 +656,8 @@ Status runThreaded(Loop& L) {
         L.ctlScene->setObservations(sh.observations);
       }
     }
-    const auto t0 = Clock::now();
-    auto r = L.ctl->command();
-    controllerSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    if (!r) return makeError("controller, command " + std::to_string(k) + ": " + r.error());
+    auto r = timedCommand(L, k, controllerSeconds);
+    if (!r) return makeError(r.error());
     status = r->status;
     if (status != ControllerStatus::progressing) {
       rep.message = r->message;
@@ -666,17 +679,7 @@ Status runThreaded(Loop& L) {
   sh.changed.notify_all();
   robot.join();
   if (failure.empty() && !sh.robotFailure.empty()) failure = sh.robotFailure;
-  rep.wallSeconds = std::chrono::duration<double>(Clock::now() - wall0).count();
-  rep.commands = commands;
-  rep.status = failure.empty() ? toString(status) : "plant_failed";
-  if (!failure.empty()) rep.message = failure;
-  if (status == ControllerStatus::progressing && rep.message.empty()) rep.message = "max_commands reached";
-  if (L.cancelled) {
-    rep.status = "cancelled";
-    rep.message = "cancelled by the caller";
-  }
-  rep.commandsPerSecond = controllerSeconds > 0 ? commands / controllerSeconds : 0.0;
-  phases.write(rep);
+  conclude(L, status, failure, commands, controllerSeconds, phases, wall0);
   return {};
 }
 
