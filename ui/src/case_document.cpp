@@ -29,6 +29,16 @@ CaseDocument::CaseDocument(QObject* parent) : QObject(parent) {
 
 CaseDocument::~CaseDocument() = default;
 
+// A new or reopened case: everything changed, the file name too.
+void CaseDocument::announceWholeCase() {
+  updateMetrics();
+  emit fileChanged(filePath_);
+  emit imageChanged();
+  emit segmentationChanged();
+  emit meshChanged();
+  emit trajectoryChanged();
+}
+
 void CaseDocument::setContentDirty(bool dirty) {
   contentDirty_ = dirty;
   if (isDirty() != lastDirty_) emit dirtyChanged(lastDirty_ = isDirty());
@@ -46,12 +56,7 @@ void CaseDocument::setImage(std::shared_ptr<const io::Volume> volume, const io::
   segmentation_.reset();
   meshQuality_.reset();
   filePath_.clear();
-  updateMetrics();
-  emit fileChanged(filePath_);
-  emit imageChanged();
-  emit segmentationChanged();
-  emit meshChanged();
-  emit trajectoryChanged();
+  announceWholeCase();
   setContentDirty(true);
 }
 
@@ -140,12 +145,7 @@ QString CaseDocument::open(const QString& folder) {
   // the recovery folder, which a save removes.
   const bool recovered = QFileInfo(folder).absoluteFilePath() == QFileInfo(recoveryPath()).absoluteFilePath();
   filePath_ = recovered ? recoveryOrigin() : folder;
-  updateMetrics();
-  emit fileChanged(filePath_);
-  emit imageChanged();
-  emit segmentationChanged();
-  emit meshChanged();
-  emit trajectoryChanged();
+  announceWholeCase();
   setContentDirty(recovered);
   return {};
 }

@@ -75,6 +75,7 @@ class CaseDocument : public QObject {
   void fileChanged(const QString& path);
 
  private:
+  void announceWholeCase();
   void setContentDirty(bool dirty);
   void updateMetrics();
 
