@@ -621,8 +621,8 @@ Status runThreaded(Loop& L) {
   struct Joiner {
     std::thread& thread;
     Shared& shared;
-    bool finished = false;
-    ~Joiner() {
+    // No more commands: the robot finishes its motion towards the last one (finished) or stops at once.
+    void join(bool finished) {
       {
         std::lock_guard<std::mutex> lock(shared.mutex);
         shared.controllerDone = true;
@@ -631,6 +631,7 @@ Status runThreaded(Loop& L) {
       shared.changed.notify_all();
       if (thread.joinable()) thread.join();
     }
+    ~Joiner() { join(false); }
   } joiner{robot, sh};
   const auto periodTicks = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
   auto next = Clock::now();
@@ -671,13 +672,7 @@ Status runThreaded(Loop& L) {
       sh.commandIndex = k;
     }
   }
-  joiner.finished = true;
-  {
-    std::lock_guard<std::mutex> lock(sh.mutex);
-    sh.controllerDone = true;
-  }
-  sh.changed.notify_all();
-  robot.join();
+  joiner.join(true);
   if (failure.empty() && !sh.robotFailure.empty()) failure = sh.robotFailure;
   conclude(L, status, failure, commands, controllerSeconds, phases, wall0);
   return {};
