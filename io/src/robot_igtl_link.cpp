@@ -95,9 +95,13 @@ std::vector<RobotEvent> IgtlRobotLink::pollEvents() {
 }
 
 void IgtlRobotLink::push(RobotEvent e) {
+  std::lock_guard lock(eventsMutex_);
+  pushLocked(std::move(e));
+}
+
+void IgtlRobotLink::pushLocked(RobotEvent e) {
   e.state = state_.load();
   if (e.time == 0) e.time = steadySeconds();
-  std::lock_guard lock(eventsMutex_);
   if (events_.size() >= kMaxEvents) {
     // Nobody polls: the oldest go first, but never a state change (a fault must reach the GUI).
     const auto victim = std::find_if(events_.begin(), events_.end(),
@@ -122,14 +126,17 @@ void IgtlRobotLink::setState(RobotState to, const std::string& why, double laten
     push(std::move(e));
     return;
   }
-  state_ = to;
   poseSeqAtState_ = poseSeq_;
   if (robotMayMove(to) && !robotMayMove(from)) watchFrom_ = steadySeconds();
   RobotEvent e;
   e.kind = RobotEventKind::stateChanged;
   e.text = why;
   e.detectionLatency = latency;
-  push(std::move(e));
+  // The new state and its event become visible together: whoever reads state() and then pollEvents()
+  // finds the event of the state it read (a GUI must never show FAULT without its reason).
+  std::lock_guard lock(eventsMutex_);
+  state_ = to;
+  pushLocked(std::move(e));
 }
 
 double IgtlRobotLink::lastPoseAge(double now) const { return now - std::max(lastPoseAt_, watchFrom_); }

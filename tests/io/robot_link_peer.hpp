@@ -33,8 +33,9 @@ struct LinkPeer {
   // Polls the link's events until `done` (false after the timeout).
   bool until(const std::function<bool()>& done, std::chrono::milliseconds t = std::chrono::milliseconds(2000)) {
     return waitFor([&] {
+      const bool there = done();  // first: the link publishes a state with its event
       for (auto& e : link->pollEvents()) events.push_back(std::move(e));
-      return done();
+      return there;
     }, t);
   }
   void send(const std::vector<std::uint8_t>& bytes) { ASSERT_TRUE(robot->send(bytes)); }

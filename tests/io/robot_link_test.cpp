@@ -37,8 +37,9 @@ struct Rig {
   }
   bool reach(RobotState s, std::chrono::milliseconds timeout = 2000ms) {
     return test::waitFor([&] {
+      const bool there = link->state() == s;  // first: the link publishes a state with its event
       drain();
-      return link->state() == s;
+      return there;
     }, timeout);
   }
   bool act(RobotAction a, RobotState expected) {

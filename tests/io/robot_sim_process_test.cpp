@@ -90,8 +90,9 @@ TEST(RobotSimProcess, KillingTheRobotProcessWhileInsertingIsAFaultWithinTheWatch
   std::vector<RobotEvent> events;
   auto reach = [&](RobotState s) {
     return test::waitFor([&] {
+      const bool there = link->state() == s;  // first: the link publishes a state with its event
       for (auto& e : link->pollEvents()) events.push_back(std::move(e));
-      return link->state() == s;
+      return there;
     }, 3000ms);
   };
   ASSERT_TRUE(link->request(RobotAction::connect));

@@ -62,6 +62,7 @@ class IgtlRobotLink final : public RobotLink {
   bool sendCommand(RobotAction a, const std::string& command, bool expectAck);
   void setState(RobotState to, const std::string& why, double latency = 0);
   void push(RobotEvent e);
+  void pushLocked(RobotEvent e);  // eventsMutex_ held
   void fault(const std::string& why, double latency);
   double lastPoseAge(double now) const;
   double sendTimeout() const { return config_.watchdogTimeout / 2; }
