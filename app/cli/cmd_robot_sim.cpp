@@ -1,5 +1,6 @@
-// needlesteer-cli robot-sim --port P: the bundled simulated robot (io/robot_sim_server.hpp), an
-// OpenIGTLink server on 127.0.0.1 speaking the robot link's protocol (docs/robot-protocol.md).
+// needlesteer-cli robot-sim --port P [--plant [SCENARIO]]: the bundled simulated robot
+// (io/robot_sim_server.hpp), an OpenIGTLink server on 127.0.0.1 speaking the robot link's protocol
+// (docs/robot-protocol.md), optionally coupled to a plant simulation whose markers it streams as POINT.
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -11,6 +12,7 @@
 
 #include "command.hpp"
 #include "needlesteer/io/robot_sim_server.hpp"
+#include "needlesteer/io/scenario_file.hpp"
 
 namespace needlesteer::cli {
 
@@ -43,12 +45,19 @@ std::optional<double> positive(const ParsedArgs& args, const std::string& name, 
 Command robotSimCommand() {
   Command c;
   c.name = "robot-sim";
-  c.summary = "run the simulated robot: an OpenIGTLink server on 127.0.0.1 (CMD_/ACK_, TRANSFORM, STATUS)";
+  c.summary = "run the simulated robot: an OpenIGTLink server on 127.0.0.1 (CMD_/ACK_, TRANSFORM, STATUS, POINT)";
+  c.usage = "--port P [--plant [SCENARIO]]";
   c.options = {{"port", true, false, "TCP port on 127.0.0.1 (0: a free one, printed)", "P"},
                {"velocity", true, false, "speed limit of its motion in mm/s (default 25)", "MM_S"},
                {"rate", true, false, "motion steps and pose messages per second (default 100)", "HZ"},
                {"duration", true, false, "exit after this many seconds (default: until interrupted)", "S"},
+               {"plant", false, false,
+                "couple it to the plant of SCENARIO (the built-in 'paper', the default, or a scenario JSON "
+                "file): the robot frame is the plant's (mm), it starts at the plant's needle base and streams "
+                "the plant's markers M0.. and NeedleTip as POINT"},
+               {"marker-device", true, false, "device name of the markers' POINT (default TissueMarkers)", "NAME"},
                {"json", false, false, "print a JSON summary at exit"}};
+  c.maxPositional = 1;
   c.run = [](const ParsedArgs& args) {
     const auto portText = args.value("port");
     if (!portText) return usageError("robot-sim", "--port P is required (0 for a free port)");
@@ -71,11 +80,30 @@ Command robotSimCommand() {
     options.port = static_cast<std::uint16_t>(port);
     options.maxSpeed = *velocity * 1e-3;
     options.rate = *rate;
+    const bool withPlant = args.has("plant");
+    if (!withPlant && !args.positional().empty()) {
+      return usageError("robot-sim", "a scenario ('" + args.positional().front() + "') needs --plant");
+    }
+    if (!withPlant && args.has("marker-device")) return usageError("robot-sim", "--marker-device needs --plant");
+    std::string scenarioName;
+    if (withPlant) {
+      scenarioName = args.positional().empty() ? "paper" : args.positional().front();
+      auto scenario = io::loadScenario(scenarioName);
+      if (!scenario) return commandFailure("robot-sim", scenario.error());
+      options.plant = scenario->plant;
+      if (auto d = args.value("marker-device")) options.markerDevice = *d;
+    }
     if (auto s = io::validate(options); !s) return usageError("robot-sim", s.error());
     auto server = io::RobotSimServer::start(options);
     if (!server) return commandFailure("robot-sim", server.error());
     std::cout << "robot-sim: listening on 127.0.0.1:" << (*server)->port() << " (" << *velocity << " mm/s, " << *rate
-              << " Hz)" << std::endl;
+              << " Hz)";
+    if (withPlant) {
+      const engine::Vec3 home = (*server)->pose().position * 1e3;  // a value, not an Eigen expression of a temporary
+      std::cout << ", plant of scenario '" << scenarioName << "' (markers as POINT " << options.markerDevice
+                << ", needle base at " << home.x() << ", " << home.y() << ", " << home.z() << " mm)";
+    }
+    std::cout << std::endl;
     gStop = 0;
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
@@ -97,11 +125,21 @@ Command robotSimCommand() {
       j["commands"] = s.commands();
       j["rejected_messages"] = s.rejectedMessages();
       j["phase"] = s.phase();
+      j["refused_commands"] = s.refusedCommands();
+      j["ignored_targets"] = s.ignoredTargets();
+      j["refused_connections"] = s.refusedConnections();
+      if (s.hasPlant()) {
+        j["plant_steps"] = s.plantSteps();
+        j["plant_failures"] = s.plantFailures();
+        if (!s.plantError().empty()) j["plant_error"] = s.plantError();
+      }
       std::cout << j.dump(2) << '\n';
     } else {
       std::cout << "robot-sim: stopped after " << elapsed() << " s: " << s.posesSent() << " poses sent, "
                 << s.targetsReceived() << " targets and " << s.commands().size() << " commands received, "
-                << s.rejectedMessages() << " messages rejected\n";
+                << s.rejectedMessages() << " messages rejected";
+      if (s.hasPlant()) std::cout << ", " << s.plantSteps() << " plant steps (" << s.plantFailures() << " failed)";
+      std::cout << '\n';
     }
     return kExitOk;
   };

@@ -290,8 +290,19 @@ struct Loop {
   std::deque<std::vector<Vec3>> pending;
   ClosedLoopReport rep;
   int inside = 0;
-  ClosedLoopObserver observer;
+  ClosedLoopHooks hooks;
   std::atomic<bool> cancelled{false};
+
+  bool stopRequested() {
+    if (hooks.cancel && hooks.cancel->load()) cancelled = true;
+    return cancelled;
+  }
+  bool paused() const { return hooks.pause && hooks.pause->load(); }
+  // The operator's pause: waits while it lasts (false: cancelled meanwhile).
+  bool waitWhilePaused() {
+    while (paused() && !stopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return !stopRequested();
+  }
 
   explicit Loop(const Scenario& s) : scenario(s), rng(s.plant.markerSeed) {}
 
@@ -374,7 +385,9 @@ struct Loop {
     if (s.robotPeriod > 0) rep.maxRobotSpeed = std::max(rep.maxRobotSpeed, s.robotMove / s.robotPeriod);
     rep.finalDepth = s.depth;
     rep.samples.push_back(s);
-    if (observer && !observer(s)) cancelled = true;
+    if (hooks.plant) hooks.plant(s, *plant, *plantTraj);
+    if (hooks.sample && !hooks.sample(s)) cancelled = true;
+    stopRequested();
   }
 
   void finish() {
@@ -426,6 +439,7 @@ Result<CommandReport> timedCommand(Loop& L, int k, double& controllerSeconds) {
   auto r = L.ctl->command();
   controllerSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
   if (!r) return makeError("controller, command " + std::to_string(k) + ": " + r.error());
+  if (L.hooks.command) L.hooks.command(k, *r, L.ctlScene->robotPose());
   return r;
 }
 
@@ -461,6 +475,7 @@ Status runSynchronous(Loop& L) {
   std::string plantFailed;
   const auto wall0 = Clock::now();
   for (int k = 0; k < scenario.maxCommands; ++k) {
+    if (!L.waitWhilePaused()) break;
     auto r = timedCommand(L, k, controllerSeconds);
     if (!r) return makeError(r.error());
     status = r->status;
@@ -546,6 +561,8 @@ void robotThread(Loop& L, Shared& sh) {
       Pose target;
       int index = 0;
       bool done = false;
+      if (L.stopRequested()) break;
+      if (L.paused()) continue;  // the robot holds its pose; the next tick's motion is limited from here
       {
         std::lock_guard<std::mutex> lock(sh.mutex);
         if (sh.abort) break;
@@ -636,7 +653,11 @@ Status runThreaded(Loop& L) {
   const auto periodTicks = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
   auto next = Clock::now();
   int seenTick = -1;
-  for (int k = 0; k < scenario.maxCommands && !L.cancelled; ++k) {
+  for (int k = 0; k < scenario.maxCommands && !L.stopRequested(); ++k) {
+    if (L.paused()) {
+      if (!L.waitWhilePaused()) break;
+      next = Clock::now();
+    }
     std::this_thread::sleep_until(next);
     next += periodTicks;
     {
@@ -685,9 +706,15 @@ Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace s
 }
 
 Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space, const ClosedLoopObserver& observer) {
+  ClosedLoopHooks hooks;
+  hooks.sample = observer;
+  return runClosedLoop(scenario, space, hooks);
+}
+
+Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space, const ClosedLoopHooks& hooks) {
   if (Status st = validate(scenario); !st) return makeError(st.error());
   Loop loop(scenario);
-  loop.observer = observer;
+  loop.hooks = hooks;
   if (Status st = loop.create(space); !st) return makeError(st.error());
   Status st = scenario.loop == LoopMode::threaded ? runThreaded(loop) : runSynchronous(loop);
   if (!st) return makeError(st.error());

@@ -78,7 +78,7 @@ std::size_t sampleBytes(const Sample& sample) {
                if constexpr (std::is_same_v<T, RobotPoseSample>) {
                  return v.source.capacity();
                } else if constexpr (std::is_same_v<T, ObservationSample>) {
-                 return v.markers.capacity() * sizeof(MarkerObservation);
+                 return v.markers.capacity() * sizeof(RecordedMarker);
                } else if constexpr (std::is_same_v<T, SimulationStateSample>) {
                  return static_cast<std::size_t>(v.needleNodes.size() + v.tissueDisplacements.size()) *
                         sizeof(double);

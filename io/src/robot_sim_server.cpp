@@ -1,9 +1,11 @@
 #include "needlesteer/io/robot_sim_server.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "needlesteer/io/robot_link.hpp"
+#include "robot_sim_plant.hpp"
 
 namespace needlesteer::io {
 
@@ -38,34 +40,66 @@ bool commandValid(const std::string& phase, const std::string& cmd, std::string&
   return false;
 }
 
+bool isStop(const std::string& cmd) { return cmd == "STOP" || cmd == "EMERGENCY"; }
+
+// Sends to the clients must not hold the others' streams for long: a client that does not read is
+// closed after this (half the robot link's 100 ms watchdog), the others go on.
+constexpr double kSendTimeout = 0.05;
+
 }  // namespace
+
+struct RobotSimServer::Client {
+  std::unique_ptr<IgtlChannel> channel;
+  std::uint64_t id = 0;
+};
 
 engine::Status validate(const RobotSimOptions& o) {
   if (!(o.maxSpeed > 0) || !std::isfinite(o.maxSpeed)) return engine::makeError("robot-sim: velocity must be > 0");
   if (!(o.maxAngularSpeed > 0)) return engine::makeError("robot-sim: angular velocity must be > 0");
   if (!(o.rate >= 1 && o.rate <= 1000)) return engine::makeError("robot-sim: rate must be 1 to 1000 Hz");
   if (!o.home.position.allFinite()) return engine::makeError("robot-sim: home pose is not finite");
+  if (o.maxClients < 1 || o.maxClients > 64) return engine::makeError("robot-sim: clients must be 1 to 64");
+  if (o.plant) {
+    if (o.markerDevice.empty() || o.markerDevice.size() > 20) {
+      return engine::makeError("robot-sim: the marker device name must be 1 to 20 characters, got '" + o.markerDevice + "'");
+    }
+    if (o.tipDevice.size() > 20) {
+      return engine::makeError("robot-sim: the needle tip device name must be at most 20 characters, got '" + o.tipDevice + "'");
+    }
+    if (o.maxPlantFailures < 1) return engine::makeError("robot-sim: maxPlantFailures must be >= 1");
+  }
   return {};
 }
 
 engine::Result<std::unique_ptr<RobotSimServer>> RobotSimServer::start(const RobotSimOptions& options) {
   if (auto s = validate(options); !s) return engine::Error{s.error()};
-  auto listener = IgtlListener::listen(options.port, true);
+  RobotSimOptions o = options;
+  std::unique_ptr<RobotSimPlant> plant;
+  if (o.plant) {
+    auto p = RobotSimPlant::create(*o.plant);
+    if (!p) return engine::Error{p.error()};
+    plant = std::move(p).value();
+    if (o.homeAtNeedleBase) o.home = plant->needleBase();
+  }
+  auto listener = IgtlListener::listen(o.port, true);
   if (!listener) return engine::Error{"robot-sim: " + listener.error()};
-  std::unique_ptr<RobotSimServer> server(new RobotSimServer(options, std::move(listener).value()));
+  std::unique_ptr<RobotSimServer> server(new RobotSimServer(o, std::move(listener).value(), std::move(plant)));
   server->thread_ = std::thread([p = server.get()] { p->run(); });
+  if (server->plant_) server->plantThread_ = std::thread([p = server.get()] { p->runPlant(); });
   return server;
 }
 
-RobotSimServer::RobotSimServer(const RobotSimOptions& options, std::unique_ptr<IgtlListener> listener)
-    : options_(options), listener_(std::move(listener)), port_(listener_->port()), pose_(options.home),
-      target_(options.home) {}
+RobotSimServer::RobotSimServer(const RobotSimOptions& options, std::unique_ptr<IgtlListener> listener,
+                               std::unique_ptr<RobotSimPlant> plant)
+    : options_(options), listener_(std::move(listener)), plant_(std::move(plant)), port_(listener_->port()),
+      pose_(options.home), target_(options.home) {}
 
 RobotSimServer::~RobotSimServer() { stop(); }
 
 void RobotSimServer::stop() {
   quit_ = true;
   if (thread_.joinable()) thread_.join();
+  if (plantThread_.joinable()) plantThread_.join();
 }
 
 void RobotSimServer::dropClient() { drop_ = true; }
@@ -90,36 +124,101 @@ std::vector<std::string> RobotSimServer::commands() const {
   return {commands_.begin(), commands_.end()};
 }
 
-void RobotSimServer::run() {
-  while (!quit_) {
-    auto client = listener_->accept(0.02, IgtlParserOptions{options_.maxBodySize});
-    if (!client) continue;
-    {
-      std::lock_guard lock(mutex_);
-      phase_ = "IDLE";
-      target_ = pose_;
-    }
-    drop_ = false;
-    connected_ = true;
-    serve(*client);
-    connected_ = false;
-  }
+std::vector<engine::Vec3> RobotSimServer::plantMarkers() const {
+  std::lock_guard lock(plantMutex_);
+  return plantMarkers_;
 }
 
-void RobotSimServer::serve(IgtlChannel& client) {
+std::optional<engine::Vec3> RobotSimServer::plantTip() const {
+  std::lock_guard lock(plantMutex_);
+  return plantTip_;
+}
+
+std::string RobotSimServer::plantError() const {
+  std::lock_guard lock(plantMutex_);
+  return plantError_;
+}
+
+void RobotSimServer::acceptClients(std::vector<Client>& clients, double timeout) {
+  auto channel = listener_->accept(timeout, IgtlParserOptions{options_.maxBodySize});
+  if (!channel) return;
+  if (clients.size() >= options_.maxClients) {
+    ++refusedConnections_;
+    IgtlStatus s{options_.statusDevice, static_cast<std::uint16_t>(IgtlStatusCode::busy), 0, "TOO_MANY_CLIENTS",
+                 "the simulated robot serves at most " + std::to_string(options_.maxClients) + " clients", igtlNow()};
+    if (auto b = encodeStatus(s)) (void)channel->send(*b, kSendTimeout);
+    channel->close("too many clients");
+    return;
+  }
+  clients.push_back({std::move(channel), ++nextClientId_});
+  clients_ = clients.size();
+  sendState(clients, true, &clients.back());  // the newcomer gets the pose and phase at once
+}
+
+void RobotSimServer::release() {
+  std::lock_guard lock(mutex_);
+  controller_ = 0;
+  controlled_ = false;
+  target_ = pose_;  // hold where it is
+  if (phase_ != "FAULT") phase_ = "IDLE";  // a new controller starts from IDLE; a plant fault stays
+  statusDue_ = true;
+}
+
+void RobotSimServer::run() {
+  std::vector<Client> clients;
   const double period = 1.0 / options_.rate;
   double next = steadySeconds();
   double lastStep = next;
   int tick = 0;
-  sendState(client, true);
-  while (!quit_ && client.isOpen()) {
-    if (drop_) {
-      client.close("dropped by the simulated robot");
-      break;
+  std::uint64_t streamed = 0;  // plant outputs streamed
+  // Removes the closed connections; the controller's leaving releases the robot.
+  const auto sweep = [&] {
+    for (auto it = clients.begin(); it != clients.end();) {
+      if (it->channel->isOpen()) {
+        ++it;
+        continue;
+      }
+      bool wasController = false;
+      {
+        std::lock_guard lock(mutex_);
+        wasController = controller_ == it->id;
+      }
+      it = clients.erase(it);
+      if (wasController) release();
+    }
+    clients_ = clients.size();
+  };
+  while (!quit_) {
+    if (drop_.exchange(false)) {
+      for (Client& c : clients) c.channel->close("dropped by the simulated robot");
+      sweep();
     }
     const double wait = std::max(0.0, next - steadySeconds());
-    for (const IgtlMessage& m : client.receive(wait)) handle(client, m);
-    rejected_ += client.takeRejections().size();
+    if (clients.empty()) {
+      acceptClients(clients, wait);  // waits for a client or the tick
+    } else {
+      acceptClients(clients, 0);
+      // The first client waits (up to 1 ms, so that the others are read at least every millisecond).
+      for (std::size_t i = 0; i < clients.size(); ++i) {
+        if (!clients[i].channel->isOpen()) continue;
+        for (const IgtlMessage& m : clients[i].channel->receive(i == 0 ? std::min(wait, 0.001) : 0.0)) {
+          handle(clients, clients[i], m);
+        }
+        rejected_ += clients[i].channel->takeRejections().size();
+      }
+    }
+    sweep();
+    if (plant_ && !silent_) {
+      std::uint64_t outputs = 0;
+      {
+        std::lock_guard lock(plantMutex_);
+        outputs = plantOutputs_;
+      }
+      if (outputs != streamed) {
+        streamed = outputs;
+        sendPlantOutput(clients);
+      }
+    }
     if (steadySeconds() < next) continue;
     const double now = steadySeconds();
     next += period;
@@ -127,11 +226,61 @@ void RobotSimServer::serve(IgtlChannel& client) {
     // Move by the time that really passed: an early tick after a late one must not add a full period.
     step(std::clamp(now - lastStep, 0.0, 2 * period));
     lastStep = now;
-    if (!silent_) sendState(client, ++tick % static_cast<int>(std::max(1.0, options_.rate)) == 0);
+    if (!silent_) {
+      const bool status = ++tick % static_cast<int>(std::max(1.0, options_.rate)) == 0;
+      sendState(clients, statusDue_.exchange(false) || status);
+    }
+  }
+  for (Client& c : clients) c.channel->close("the simulated robot stopped");
+  clients_ = 0;
+}
+
+void RobotSimServer::runPlant() {
+  const double period = 1.0 / options_.rate;
+  double next = steadySeconds();
+  int failedInRow = 0;
+  while (!quit_) {
+    const double now = steadySeconds();
+    if (now < next) {
+      // Short sleeps: stop() is never kept waiting for long.
+      std::this_thread::sleep_for(std::chrono::duration<double>(std::min(next - now, 0.005)));
+      continue;
+    }
+    next += period;
+    if (next < now) next = now;  // a step longer than the period: the next one at once, no burst
+    engine::Pose robot;
+    {
+      std::lock_guard lock(mutex_);
+      if (phase_ == "FAULT") continue;
+      robot = pose_;
+    }
+    auto out = plant_->step(robot);
+    if (out) {
+      failedInRow = 0;
+      ++plantSteps_;
+      std::lock_guard lock(plantMutex_);
+      plantMarkers_ = std::move(out->markers);
+      plantTip_ = out->tip;
+      ++plantOutputs_;
+      continue;
+    }
+    ++plantFailures_;
+    {
+      std::lock_guard lock(plantMutex_);
+      plantError_ = out.error();
+    }
+    if (++failedInRow >= options_.maxPlantFailures) {
+      // The plant cannot follow the robot: the robot stops where it is and says so.
+      std::lock_guard lock(mutex_);
+      phase_ = "FAULT";
+      faultText_ = "plant simulation failed " + std::to_string(failedInRow) + " steps in a row: " + out.error();
+      target_ = pose_;
+      statusDue_ = true;
+    }
   }
 }
 
-void RobotSimServer::handle(IgtlChannel& client, const IgtlMessage& m) {
+void RobotSimServer::handle(std::vector<Client>& clients, Client& client, const IgtlMessage& m) {
   if (m.header.type == "STRING" && m.header.deviceName.rfind("CMD_", 0) == 0) {
     auto s = decodeString(m);
     if (!s) {
@@ -142,21 +291,35 @@ void RobotSimServer::handle(IgtlChannel& client, const IgtlMessage& m) {
     bool changed = false;
     {
       std::lock_guard lock(mutex_);
-      commands_.push_back(s->text);
-      if (commands_.size() > kKeptCommands) commands_.pop_front();
-      if (commandValid(phase_, s->text, next)) {
-        changed = next != phase_;
-        phase_ = next;
-        if (phase_ != "INSERTING") target_ = pose_;  // hold where it is
-        reply = s->text;
+      if (controller_ == 0) {
+        controller_ = client.id;  // the first to command holds control until it disconnects
+        controlled_ = true;
+      }
+      if (controller_ != client.id && !isStop(s->text)) {
+        // Another client holds control: refused, the robot unmoved. STOP and EMERGENCY are taken from
+        // anyone: stopping is never refused.
+        ++refusedCommands_;
+        reply = "ERROR: " + s->text + " is refused: another client controls the robot";
       } else {
-        reply = "ERROR: " + s->text + " is not valid while " + phase_;
+        commands_.push_back(s->text);
+        if (commands_.size() > kKeptCommands) commands_.pop_front();
+        if (phase_ == "FAULT") {
+          // A plant fault is latched: stopping is acknowledged (the robot stands still), nothing else.
+          reply = isStop(s->text) ? s->text : "ERROR: " + s->text + " is not valid while FAULT";
+        } else if (commandValid(phase_, s->text, next)) {
+          changed = next != phase_;
+          phase_ = next;
+          if (phase_ != "INSERTING") target_ = pose_;  // hold where it is
+          reply = s->text;
+        } else {
+          reply = "ERROR: " + s->text + " is not valid while " + phase_;
+        }
       }
     }
     if (silent_) return;
     auto ack = encodeString({"ACK_" + m.header.deviceName.substr(4), reply, 3}, igtlNow());
-    if (ack) (void)client.send(*ack);  // a failed send closes the client; run() sees it
-    if (changed) sendState(client, true);
+    if (ack) (void)client.channel->send(*ack, kSendTimeout);  // a failed send closes the client; run() sees it
+    if (changed) sendState(clients, true);  // the new phase, to every client
   } else if (m.header.type == "TRANSFORM" && m.header.deviceName == options_.targetDevice) {
     auto t = decodeTransform(m);
     if (!t) {
@@ -164,6 +327,14 @@ void RobotSimServer::handle(IgtlChannel& client, const IgtlMessage& m) {
       return;
     }
     std::lock_guard lock(mutex_);
+    if (controller_ == 0) {
+      controller_ = client.id;
+      controlled_ = true;
+    }
+    if (controller_ != client.id) {
+      ++ignoredTargets_;  // never moves the robot
+      return;
+    }
     targets_.push_back({poseFromMatrixMm(t->matrix), t->timestamp, phase_});
     ++targetsReceived_;
     if (phase_ == "INSERTING") target_ = targets_.back().pose;
@@ -184,21 +355,33 @@ void RobotSimServer::step(double dt) {
                                         : pose_.orientation.slerp(maxAngle / angle, target_.orientation).normalized();
 }
 
-void RobotSimServer::sendState(IgtlChannel& client, bool withStatus) {
+void RobotSimServer::broadcast(std::vector<Client>& clients, const std::vector<std::uint8_t>& bytes,
+                               std::atomic<std::uint64_t>* sent, Client* only) {
+  for (Client& c : clients) {
+    if (only && &c != only) continue;
+    if (c.channel->isOpen() && c.channel->send(bytes, kSendTimeout) && sent) ++*sent;
+  }
+}
+
+void RobotSimServer::sendState(std::vector<Client>& clients, bool withStatus, Client* only) {
   engine::Pose p;
-  std::string phase;
+  std::string phase, fault;
   {
     std::lock_guard lock(mutex_);
     p = pose_;
     phase = phase_;
+    fault = faultText_;
   }
   const double now = igtlNow();
-  if (auto t = encodeTransform({options_.poseDevice, poseToMatrixMm(p), now}); t && client.send(*t)) ++posesSent_;
+  if (auto t = encodeTransform({options_.poseDevice, poseToMatrixMm(p), now})) broadcast(clients, *t, &posesSent_, only);
   if (withStatus) {
-    const bool stopped = phase == "EMERGENCY";
-    IgtlStatus s{options_.statusDevice, static_cast<std::uint16_t>(IgtlStatusCode::ok), 0, phase,
-                 stopped ? "emergency stop" : "", now};
-    if (auto b = encodeStatus(s)) (void)client.send(*b);
+    IgtlStatus s{options_.statusDevice, static_cast<std::uint16_t>(IgtlStatusCode::ok), 0, phase, "", now};
+    if (phase == "EMERGENCY") s.text = "emergency stop";
+    if (phase == "FAULT") {
+      s.code = static_cast<std::uint16_t>(IgtlStatusCode::hardwareFailure);
+      s.text = fault;
+    }
+    if (auto b = encodeStatus(s)) broadcast(clients, *b, nullptr, only);
   }
   if (!options_.holderMarkers.empty()) {
     IgtlPoints pts;
@@ -209,7 +392,35 @@ void RobotSimServer::sendState(IgtlChannel& client, bool withStatus) {
       const engine::Vec3 inTracker = options_.trackerFromRobot * (robotFromEffector * options_.holderMarkers[i]);
       pts.points.push_back({"HolderMarker" + std::to_string(i + 1), "Holder", {0, 255, 0, 255}, inTracker * 1e3, 1.0, "Robot"});
     }
-    if (auto b = encodePoints(pts)) (void)client.send(*b);
+    if (auto b = encodePoints(pts)) broadcast(clients, *b, nullptr, only);
+  }
+}
+
+void RobotSimServer::sendPlantOutput(std::vector<Client>& clients) {
+  std::vector<engine::Vec3> markers;
+  std::optional<engine::Vec3> tip;
+  {
+    std::lock_guard lock(plantMutex_);
+    markers = plantMarkers_;
+    tip = plantTip_;
+  }
+  const double now = igtlNow();
+  IgtlPoints pts;
+  pts.deviceName = options_.markerDevice;
+  pts.timestamp = now;
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    std::string name("M");  // appended, not "M" + ...: GCC 12 warns falsely (-Wrestrict) on that
+    name += std::to_string(i);
+    pts.points.push_back({name, "TissueMarkers", {255, 255, 0, 255},
+                          options_.trackerFromRobot * markers[i] * 1e3, 1.0, "Plant"});
+  }
+  if (auto b = encodePoints(pts)) broadcast(clients, *b);
+  if (tip && !options_.tipDevice.empty()) {
+    IgtlPoints t;
+    t.deviceName = options_.tipDevice;
+    t.timestamp = now;
+    t.points.push_back({"NeedleTip", "Needle", {255, 0, 0, 255}, options_.trackerFromRobot * *tip * 1e3, 1.0, "Plant"});
+    if (auto b = encodePoints(t)) broadcast(clients, *b);
   }
 }
 

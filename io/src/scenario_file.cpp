@@ -114,7 +114,59 @@ engine::Status apply(const json& obj, const std::string& prefix, engine::Scenari
   return {};
 }
 
+const char* solverName(engine::TissueSolverMode mode) {
+  switch (mode) {
+    case engine::TissueSolverMode::exact: return "exact";
+    case engine::TissueSolverMode::warped: return "warped";
+    case engine::TissueSolverMode::pcg: return "pcg";  // not a file value: parsing it back names the key
+  }
+  return "warped";
+}
+
+nlohmann::ordered_json vec3(const engine::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// The model keys of one simulation, nested as the file nests them.
+nlohmann::ordered_json modelJson(const engine::ModelParameters& m) {
+  nlohmann::ordered_json j;
+  j["tissue"]["E"] = m.tissueE;
+  j["tissue"]["nu"] = m.tissueNu;
+  j["tissue"]["cells"] = {m.cells[0], m.cells[1], m.cells[2]};
+  j["solver"]["tissue"] = solverName(m.solver);
+  j["mu_n"] = m.muN;
+  j["d_n"] = m.dN;
+  j["needle"]["E"] = m.needleE;
+  j["markers"]["noise"] = m.markerNoise;
+  j["markers"]["latency"] = m.markerLatency;
+  j["markers"]["seed"] = m.markerSeed;
+  j["markers"]["hold"] = m.holdMarkers;
+  return j;
+}
+
 }  // namespace
+
+std::string toScenarioJson(const engine::Scenario& s) {
+  // nlohmann writes a double in its shortest round-trip form and parses it back exactly.
+  nlohmann::ordered_json j;
+  j["name"] = s.name;
+  j["plant"] = modelJson(s.plant);
+  j["controller"] = modelJson(s.controller);
+  j["controller"]["eta"] = s.eta;
+  j["controller"]["max_speed"] = s.maxSpeed;
+  nlohmann::ordered_json points = nlohmann::ordered_json::array();
+  for (const engine::Vec3& p : s.trajectory) points.push_back(vec3(p));
+  j["trajectory"]["points"] = points;
+  if (s.hasObstacle) {
+    j["obstacle"]["center"] = vec3(s.obstacle.center);
+    j["obstacle"]["radius"] = s.obstacle.radius;
+  } else {
+    j["obstacle"] = nullptr;
+  }
+  j["max_commands"] = s.maxCommands;
+  j["loop"]["mode"] = engine::toString(s.loop);
+  j["loop"]["robot_ticks"] = s.robotTicks;
+  // A name that is not valid UTF-8 gets U+FFFD for its bad bytes rather than an exception.
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+}
 
 engine::Result<engine::Scenario> parseScenarioJson(const std::string& text, const std::string& name) {
   json j;

@@ -20,3 +20,25 @@ foreach(_case "no_port|robot-sim|--port P is required"
   needlesteer_cli_exit_test(cli.robot_sim.exit2.${_name} 2 "${_args}")
   set_tests_properties(cli.robot_sim.exit2.${_name} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${_expect}")
 endforeach()
+# robot-sim --plant (issue 7): the simulated robot coupled to the paper plant starts at the plant's
+# needle base, 0.5 mm + the 120 mm needle before the foam's entry point (0, 30, 5) mm, and steps it.
+add_test(NAME cli.robot_sim.plant COMMAND ${_cli} robot-sim --port 0 --plant --duration 0.5 --json)
+set_tests_properties(cli.robot_sim.plant PROPERTIES LABELS unit TIMEOUT 30 PASS_REGULAR_EXPRESSION
+  "plant of scenario 'paper' \\(markers as POINT TissueMarkers, needle base at -120\\.5, 30, 5 mm\\).*\"plant_failures\": 0,.*\"plant_steps\": [1-9][0-9]*,")
+add_test(NAME cli.robot_sim.plant_named COMMAND ${_cli} robot-sim --port 0 --plant paper --marker-device FoamMarkers --duration 0.2)
+set_tests_properties(cli.robot_sim.plant_named PROPERTIES LABELS unit TIMEOUT 30 PASS_REGULAR_EXPRESSION
+  "plant of scenario 'paper' \\(markers as POINT FoamMarkers,.*robot-sim: stopped after .* plant steps \\(0 failed\\)")
+foreach(_case "scenario_without_plant|robot-sim;--port;0;paper|needs --plant"
+              "device_without_plant|robot-sim;--port;0;--marker-device;M|--marker-device needs --plant"
+              "long_marker_device|robot-sim;--port;0;--plant;--marker-device;ABCDEFGHIJKLMNOPQRSTU|the marker device name must be 1 to 20 characters"
+              "two_scenarios|robot-sim;--port;0;--plant;paper;other|unexpected argument 'other'")
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _name)
+  list(GET _parts -1 _expect)
+  list(SUBLIST _parts 1 -1 _args)
+  list(POP_BACK _args)
+  needlesteer_cli_exit_test(cli.robot_sim.exit2.${_name} 2 "${_args}")
+  set_tests_properties(cli.robot_sim.exit2.${_name} PROPERTIES PASS_REGULAR_EXPRESSION "${_expect}")
+endforeach()
+needlesteer_cli_exit_test(cli.robot_sim.exit1.missing_scenario 1 "robot-sim;--port;0;--plant;/nonexistent/scenario.json")
+set_tests_properties(cli.robot_sim.exit1.missing_scenario PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/scenario\\.json")

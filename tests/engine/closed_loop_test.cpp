@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cmath>
 #include <cstdio>
+#include <thread>
 
 namespace ne = needlesteer::engine;
 
@@ -248,4 +251,61 @@ TEST(ClosedLoop, ObserverSeesEverySampleAndCancels) {
   ASSERT_FALSE(r->plantShaft.empty());
   // The needle's last node is the tip the last sample measured.
   EXPECT_EQ(r->plantShaft.back(), r->samples.back().plantTip);
+}
+
+// The hooks of a live session: the command hook sees each command's E, J and dX (the dX the plant's
+// sample reports), the plant hook sees the plant itself, a pause holds everything (no command, no plant
+// step) and changes nothing in the outcome of the deterministic loop, and the cancel flag stops it.
+TEST(ClosedLoop, HooksPauseChangesNothingAndCancelStops) {
+  ne::Scenario scenario = coarseScenario();
+  scenario.maxCommands = 30;
+  auto plain = ne::runClosedLoop(scenario);
+  ASSERT_TRUE(plain.ok()) << plain.error();
+  ASSERT_EQ(plain->samples.size(), 30u);
+
+  std::atomic<bool> pause{false}, cancel{false};
+  std::atomic<int> commands{0};
+  std::vector<ne::Vec6> dX;
+  std::vector<double> errorNorms;
+  int plantCalls = 0;
+  bool tipsAgree = true;
+  ne::ClosedLoopHooks hooks;
+  hooks.pause = &pause;
+  hooks.cancel = &cancel;
+  hooks.command = [&](int k, const ne::CommandReport& r, const ne::Pose&) {
+    EXPECT_EQ(k, commands.load());
+    dX.push_back(r.command);
+    errorNorms.push_back(r.error.norm());
+    if (++commands == 20) cancel = true;  // the operator's stop, seen at the next plant step
+  };
+  hooks.plant = [&](const ne::ClosedLoopSample& s, const ne::Scene& plant, const ne::Trajectory&) {
+    ++plantCalls;
+    tipsAgree = tipsAgree && plant.needle().tipPosition() == s.plantTip;
+  };
+  hooks.sample = [&](const ne::ClosedLoopSample& s) {
+    if (s.command == 9) pause = true;
+    return true;
+  };
+  int commandsWhilePaused = -1;
+  std::thread operatorThread([&] {
+    while (!pause) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const int before = commands;
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    commandsWhilePaused = commands - before;
+    pause = false;
+  });
+  auto r = ne::runClosedLoop(scenario, ne::JacobianSpace::constraint, hooks);
+  operatorThread.join();
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(commandsWhilePaused, 0);
+  EXPECT_EQ(r->status, "cancelled");
+  ASSERT_EQ(r->samples.size(), 20u);
+  EXPECT_EQ(plantCalls, 20);
+  EXPECT_TRUE(tipsAgree);
+  ASSERT_EQ(dX.size(), 20u);
+  for (std::size_t i = 0; i < 20; ++i) {
+    EXPECT_EQ(dX[i], r->samples[i].command6);
+    EXPECT_EQ(r->samples[i].plantTip, plain->samples[i].plantTip) << "command " << i;
+    EXPECT_TRUE(std::isfinite(errorNorms[i]));
+  }
 }

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <thread>
 
-#include "igtl_test_support.hpp"
+#include "robot_test_support.hpp"
 #include "needlesteer/io/robot_simulated_link.hpp"
 
 namespace needlesteer::io {
@@ -21,18 +21,8 @@ TEST(SimulatedRobotLink, ReachesATargetThroughTheRobotLinkInterface) {
   auto sim = SimulatedRobotLink::create(robot, config);
   ASSERT_TRUE(sim) << sim.error();
   RobotLink& link = **sim;
-  auto reach = [&](RobotState s) {
-    return test::waitFor([&] {
-      (void)link.pollEvents();
-      return link.state() == s;
-    }, 2000ms);
-  };
-  ASSERT_TRUE(link.request(RobotAction::connect));
-  ASSERT_TRUE(reach(RobotState::connected));
-  ASSERT_TRUE(link.request(RobotAction::initialize));
-  ASSERT_TRUE(reach(RobotState::ready));
-  ASSERT_TRUE(link.request(RobotAction::start));
-  ASSERT_TRUE(reach(RobotState::inserting));
+  auto reach = [&](RobotState s) { return test::reachState(link, s); };
+  ASSERT_TRUE(test::bringToInserting(link));
   engine::Pose target;
   target.position = {0, 0.003, 0};
   // Setpoints streamed until the robot is there (3 mm at its 10 mm/s: about 0.3 s; bounded at 3 s).

@@ -7,9 +7,11 @@
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <functional>
+#include <sstream>
 
 using namespace needlesteer;
 using namespace needlesteer::io;
@@ -214,4 +216,136 @@ TEST(ScenarioFile, BadJsonAndMissingFilesNameTheFile) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().find(missing), std::string::npos) << r.error();
   EXPECT_NE(r.error().find("cannot open"), std::string::npos) << r.error();
+}
+
+namespace {
+
+// Field by field, exactly (a recording's scenario must re-simulate the very same run).
+void expectSameModel(const engine::ModelParameters& a, const engine::ModelParameters& b, const std::string& side) {
+  EXPECT_EQ(a.tissueE, b.tissueE) << side;
+  EXPECT_EQ(a.tissueNu, b.tissueNu) << side;
+  EXPECT_EQ(a.cells, b.cells) << side;
+  EXPECT_EQ(a.solver, b.solver) << side;
+  EXPECT_EQ(a.muN, b.muN) << side;
+  EXPECT_EQ(a.dN, b.dN) << side;
+  EXPECT_EQ(a.needleE, b.needleE) << side;
+  EXPECT_EQ(a.markerNoise, b.markerNoise) << side;
+  EXPECT_EQ(a.markerLatency, b.markerLatency) << side;
+  EXPECT_EQ(a.markerSeed, b.markerSeed) << side;
+  EXPECT_EQ(a.holdMarkers, b.holdMarkers) << side;
+}
+
+void expectSameScenario(const engine::Scenario& a, const engine::Scenario& b) {
+  EXPECT_EQ(a.name, b.name);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) EXPECT_EQ(a.trajectory[i], b.trajectory[i]) << "point " << i;
+  EXPECT_EQ(a.hasObstacle, b.hasObstacle);
+  if (a.hasObstacle && b.hasObstacle) {
+    EXPECT_EQ(a.obstacle.center, b.obstacle.center);
+    EXPECT_EQ(a.obstacle.radius, b.obstacle.radius);
+  }
+  EXPECT_EQ(a.maxCommands, b.maxCommands);
+  EXPECT_EQ(a.eta, b.eta);
+  EXPECT_EQ(a.maxSpeed, b.maxSpeed);
+  expectSameModel(a.plant, b.plant, "plant");
+  expectSameModel(a.controller, b.controller, "controller");
+  EXPECT_EQ(a.loop, b.loop);
+  EXPECT_EQ(a.robotTicks, b.robotTicks);
+}
+
+engine::Scenario roundTrip(const engine::Scenario& s) {
+  const std::string text = toScenarioJson(s);
+  auto back = parseScenarioJson(text, "written.json");
+  EXPECT_TRUE(back.ok()) << back.error() << "\n" << text;
+  return back.ok() ? *back : engine::Scenario{};
+}
+
+// The ```json block of a documentation page.
+std::string firstJsonBlock(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string page = ss.str();
+  const auto open = page.find("```json\n");
+  if (open == std::string::npos) return {};
+  const auto start = open + 8;
+  const auto end = page.find("```", start);
+  return end == std::string::npos ? std::string{} : page.substr(start, end - start);
+}
+
+}  // namespace
+
+TEST(ScenarioFile, WrittenPaperScenarioReadsBackFieldByField) {
+  const engine::Scenario paper = engine::paperScenario();
+  expectSameScenario(roundTrip(paper), paper);
+  // The documented form: nested keys, SI units.
+  const auto j = nlohmann::json::parse(toScenarioJson(paper));
+  EXPECT_EQ(j["plant"]["tissue"]["E"].get<double>(), 1300.0);
+  EXPECT_EQ(j["controller"]["d_n"].get<double>(), 0.007);
+  EXPECT_EQ(j["controller"]["max_speed"].get<double>(), 0.025);
+  EXPECT_EQ(j["plant"]["tissue"]["cells"], nlohmann::json::parse("[24, 6, 3]"));
+  EXPECT_EQ(j["obstacle"]["radius"].get<double>(), 0.003);
+  EXPECT_EQ(j["trajectory"]["points"].size(), 17u);
+  EXPECT_EQ(j["loop"]["mode"], "synchronous");
+}
+
+TEST(ScenarioFile, EveryChangedFieldIsWrittenAndReadBackExactly) {
+  const engine::Scenario paper = engine::paperScenario();
+  engine::Scenario s = paper;
+  s.name = "every \"field\" changed, ünïcode";
+  // Values whose shortest decimal form needs 16–17 digits.
+  s.trajectory = {{0.1 / 3, 0.03 + 1e-17, 0.005}, {0.04, 0.1 + 0.2 - 0.3 + 0.03, 0.004999999999999999},
+                  {2.0 / 30, 0.036, 0.0051}};
+  s.obstacle.center = {0.05, 0.0212345678901234, 0.0049};
+  s.obstacle.radius = 1.0 / 700;
+  s.maxCommands = 321;
+  s.eta = 0.35;
+  s.maxSpeed = 0.0125;
+  s.loop = engine::LoopMode::threaded;
+  s.robotTicks = 7;
+  auto change = [](engine::ModelParameters& m, double k) {
+    m.tissueE = 1300.0 * k / 3;
+    m.tissueNu = 0.4 + k / 1000;
+    m.cells = {10 + static_cast<int>(k), 5, 2};
+    m.solver = engine::TissueSolverMode::exact;
+    m.muN = 0.1 * k / 7;
+    m.dN = 0.0123456789 * k;
+    m.needleE = 1.9e11 + k;
+    m.markerNoise = 1e-4 / k;
+    m.markerLatency = static_cast<int>(k);
+    m.markerSeed = 40000u + static_cast<unsigned>(k);
+    m.holdMarkers = false;
+  };
+  change(s.plant, 1);
+  change(s.controller, 2);
+  // The test sees the writer miss a field only if the field differs from the paper's.
+  EXPECT_NE(s.plant.tissueE, paper.plant.tissueE);
+  EXPECT_NE(s.controller.markerNoise, paper.controller.markerNoise);
+  EXPECT_NE(s.plant.markerLatency, paper.plant.markerLatency);
+  EXPECT_NE(s.plant.muN, s.controller.muN);
+  expectSameScenario(roundTrip(s), s);
+
+  engine::Scenario none = s;
+  none.hasObstacle = false;
+  expectSameScenario(roundTrip(none), none);
+  EXPECT_TRUE(nlohmann::json::parse(toScenarioJson(none))["obstacle"].is_null());
+}
+
+TEST(ScenarioFile, TheDocumentedExampleReadsTheSameAfterWriting) {
+  const std::string example = firstJsonBlock(NEEDLESTEER_TEST_DATA_DIR "/../../docs/scenario-format.md");
+  ASSERT_FALSE(example.empty()) << "no ```json block in docs/scenario-format.md";
+  auto r = parseScenarioJson(example, "docs/scenario-format.md");
+  ASSERT_TRUE(r.ok()) << r.error();
+  // The values the page shows.
+  EXPECT_EQ(r->name, "softer-controller");
+  EXPECT_EQ(r->plant.tissueE, 1300.0);
+  EXPECT_EQ(r->controller.tissueE, 1040.0);
+  EXPECT_EQ(r->plant.markerNoise, 1e-4);
+  EXPECT_EQ(r->controller.markerNoise, 0.0);
+  EXPECT_EQ(r->plant.markerSeed, 7u);
+  EXPECT_EQ(r->controller.muN, 0.1);
+  EXPECT_EQ(r->plant.dN, 0.007);
+  ASSERT_EQ(r->trajectory.size(), 3u);
+  EXPECT_EQ(r->trajectory[1], engine::Vec3(0.04, 0.0325, 0.005));
+  expectSameScenario(roundTrip(*r), *r);
 }

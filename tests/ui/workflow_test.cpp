@@ -65,9 +65,10 @@ class WorkflowTest : public QObject {
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     QVERIFY(w.stepEnabled(Step::Import));
-    for (Step s : {Step::Segment, Step::Mesh, Step::Plan, Step::Guide, Step::Replay}) QVERIFY(!w.stepEnabled(s));
+    for (Step s : {Step::Segment, Step::Mesh, Step::Plan, Step::Guide}) QVERIFY(!w.stepEnabled(s));
+    QVERIFY(w.stepEnabled(Step::Replay));  // opens a recording: needs no case
     QVERIFY2(w.stepToolTip(Step::Plan).contains(QStringLiteral("mesh")), qPrintable(w.stepToolTip(Step::Plan)));
-    QVERIFY(w.stepToolTip(Step::Guide).contains(QStringLiteral("#7")));
+    QVERIFY2(w.stepToolTip(Step::Guide).contains(QStringLiteral("mesh")), qPrintable(w.stepToolTip(Step::Guide)));
     QVERIFY(!w.goToStep(Step::Plan));
     QCOMPARE(w.currentStep(), Step::Import);
     // The step list's item is disabled too, so a click cannot enter it.

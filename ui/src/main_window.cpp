@@ -39,6 +39,7 @@
 #include "needlesteer/ui/task_runner.hpp"
 #include "needlesteer/ui/trajectory_commands.hpp"
 #include "needlesteer/ui/workflow_controller.hpp"
+#include "replay_stress.hpp"
 
 // Resources of a static library must be registered explicitly, from outside any namespace.
 static void initNeedleSteerResources() { Q_INIT_RESOURCE(needlesteer); }
@@ -172,6 +173,7 @@ void MainWindow::createViews() {
     all[i]->setMinimumSize(160, 140);
     l->addWidget(all[i], 1);
     grid->addWidget(box, i / 3, i % 3);
+    viewBoxes_[static_cast<size_t>(i)] = box;
   }
   splitter->addWidget(left);
   splitter->addWidget(views);
@@ -218,14 +220,7 @@ void MainWindow::createPanels() {
   panels_->addWidget(segmentPanel_);
   panels_->addWidget(meshPanel_);
   panels_->addWidget(planPanel_);
-  for (int i = 0; i < 2; ++i) {
-    auto* later = new QLabel(tr("This step comes with issue #7 (guidance with the robot and tracker; replay of "
-                                "recordings)."),
-                             panels_);
-    later->setWordWrap(true);
-    later->setAlignment(Qt::AlignTop | Qt::AlignLeft);
-    panels_->addWidget(later);
-  }
+  createGuidance();  // the Guide and Replay panels, the AR view and the live plots
   connect(importPanel_, &ImportPanel::demoRequested, this, [this] {
     if (maybeSave()) importDemoPhantom();
   });
@@ -308,6 +303,12 @@ void MainWindow::createActions() {
   quitAction_->setShortcut(QKeySequence::Quit);
   connect(quitAction_, &QAction::triggered, this, &QWidget::close);
 
+  emergencyStopAction_ = new QAction(tr("&Emergency stop"), this);
+  emergencyStopAction_->setShortcut(QKeySequence(Qt::Key_Escape));
+  emergencyStopAction_->setShortcutContext(Qt::ApplicationShortcut);
+  emergencyStopAction_->setToolTip(tr("Stop the robot and the insertion now"));
+  connect(emergencyStopAction_, &QAction::triggered, this, &MainWindow::emergencyStop);
+  addAction(emergencyStopAction_);
   aboutAction_ = new QAction(tr("&About NeedleSteer"), this);
   aboutAction_->setShortcut(QKeySequence::HelpContents);
   connect(aboutAction_, &QAction::triggered, this, &MainWindow::showAbout);
@@ -357,6 +358,23 @@ void MainWindow::createMenusAndToolbar() {
   toolbar->addAction(redoAction_);
   toolbar->addAction(resetCameraAction_);
   toolbar->addAction(aboutAction_);
+  // The emergency stop: its own toolbar, which cannot be hidden, moved or closed.
+  QToolBar* safety = addToolBar(tr("Safety"));
+  safety->setObjectName(QStringLiteral("safetyToolbar"));
+  safety->setMovable(false);
+  safety->setFloatable(false);
+  safety->toggleViewAction()->setVisible(false);
+  safety->toggleViewAction()->setEnabled(false);
+  emergencyStopButton_ = new QPushButton(tr("EMERGENCY STOP"), safety);
+  emergencyStopButton_->setObjectName(QStringLiteral("emergencyStop"));
+  emergencyStopButton_->setToolTip(tr("Stop the robot and the insertion now (Esc)"));
+  emergencyStopButton_->setFocusPolicy(Qt::NoFocus);
+  emergencyStopButton_->setStyleSheet(QStringLiteral(
+      "QPushButton { background: #c8102e; color: white; font-weight: bold; padding: 6px 18px; border: 2px solid #7a0a1c; "
+      "border-radius: 4px; } QPushButton:pressed { background: #8a0b20; }"));
+  connect(emergencyStopButton_, &QPushButton::clicked, emergencyStopAction_, &QAction::trigger);
+  safety->addWidget(emergencyStopButton_);
+  setContextMenuPolicy(Qt::NoContextMenu);  // no menu that could hide a toolbar
 }
 
 void MainWindow::connectDocument() {
@@ -449,6 +467,7 @@ bool MainWindow::goToStep(Step step) {
   for (SliceView* v : slices_) v->setPlacementEnabled(plan && planPanel_->placementMode());
   sceneView_->setPlacementEnabled(plan && planPanel_->placementMode());
   if (step == Step::Segment && !document_->hasSegmentation()) previewThresholds();
+  arrangeViews(step);
   refreshScene();
   refreshSteps();
   return true;
@@ -484,6 +503,8 @@ void MainWindow::refreshSteps() {
 void MainWindow::refreshScene() {
   const io::Case& c = document_->data();
   sceneView_->clearCase();
+  // Guide and Replay show the simulation's live state (main_window_guidance.cpp), not the case.
+  if (currentStep_ == Step::Guide || currentStep_ == Step::Replay) return;
   const bool meshStep = currentStep_ == Step::Mesh;
   if (c.mesh && meshStep) {
     if (meshPanel_->colourByQuality()) {
@@ -751,6 +772,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   }
   demoChain_ = false;
   tasks_->cancel();
+  emergencyStop();  // nothing moves once the window is gone
   CaseDocument::discardRecovery();
   QSettings().setValue(QStringLiteral("window/geometry"), saveGeometry());
   event->accept();

@@ -39,6 +39,7 @@
 
 #include "needlesteer/engine/paper_setup.hpp"
 #include "needlesteer/ui/view_sampling.hpp"
+#include "scene_view_live_items.hpp"
 #include "needlesteer/ui/vtk_conversions.hpp"
 
 namespace needlesteer::ui {
@@ -158,6 +159,7 @@ void SceneView::setProp(vtkSmartPointer<vtkProp>& slot, vtkSmartPointer<vtkProp>
 }
 
 void SceneView::clearCase() {
+  clearLiveState();
   if (volume_) renderer_->RemoveViewProp(volume_);
   volume_ = nullptr;
   volumeData_.reset();

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "needlesteer/engine/closed_loop.hpp"
+#include "needlesteer/io/case_scenario.hpp"
 #include "needlesteer/io/meshing.hpp"
 #include "needlesteer/io/phantom.hpp"
 #include "needlesteer/io/segmentation.hpp"
@@ -67,37 +68,6 @@ bool foamBounds(const io::LabelImage& l, std::array<double, 3>& lo, std::array<d
     }
   }
   return true;
-}
-
-// The closed-loop scenario of the paper with the case's path (mm → m), obstacle and tissue parameters.
-engine::Scenario dryRunScenario(const io::Case& c) {
-  engine::Scenario scenario = engine::paperScenario();
-  scenario.name = c.name.empty() ? "case" : c.name;
-  scenario.trajectory.clear();
-  // The controller's path: the curve about every 5 mm (the paper's scenario uses 17 points on 80 mm).
-  const size_t stride = std::max<size_t>(1, static_cast<size_t>(std::lround(5.0 / c.parameters.curveStep)));
-  for (size_t i = 0; i < c.trajectory.curve.size(); i += stride) {
-    const auto& p = c.trajectory.curve[i];
-    scenario.trajectory.emplace_back(p[0] * io::kMmToM, p[1] * io::kMmToM, p[2] * io::kMmToM);
-  }
-  if ((c.trajectory.curve.size() - 1) % stride != 0) {
-    const auto& p = c.trajectory.curve.back();
-    scenario.trajectory.emplace_back(p[0] * io::kMmToM, p[1] * io::kMmToM, p[2] * io::kMmToM);
-  }
-  scenario.hasObstacle = !c.obstacles.empty();
-  if (scenario.hasObstacle) {
-    const auto& o = c.obstacles.front();
-    scenario.obstacle.center = engine::Vec3(o.centre[0], o.centre[1], o.centre[2]) * io::kMmToM;
-    scenario.obstacle.radius = o.radius * io::kMmToM;
-  }
-  scenario.maxCommands = c.parameters.maxCommands;
-  for (engine::ModelParameters* m : {&scenario.plant, &scenario.controller}) {
-    m->tissueE = c.parameters.tissueE;
-    m->tissueNu = c.parameters.tissueNu;
-    m->muN = c.parameters.muN;
-    m->dN = c.parameters.dN;
-  }
-  return scenario;
 }
 
 }  // namespace
@@ -272,7 +242,7 @@ void WorkflowController::mesh(const io::CaseParameters& parameters) {
 void WorkflowController::dryRun() {
   const io::Case& c = document_->data();
   if (c.trajectory.curve.size() < 2) return;
-  const engine::Scenario scenario = dryRunScenario(c);
+  const engine::Scenario scenario = io::caseScenario(c);
   if (const auto st = engine::validate(scenario); !st) {
     emit failed(tr("Dry run: %1").arg(QString::fromStdString(st.error())));
     return;

@@ -34,9 +34,13 @@ QString stepRequirement(const CaseDocument& d, Step step) {
         return QCoreApplication::translate("needlesteer::ui::Workflow", "Needs a tissue mesh: mesh the segmentation first (step 3).");
       return {};
     case Step::Guide:
+      if (!d.hasMesh())
+        return QCoreApplication::translate("needlesteer::ui::Workflow", "Needs a tissue mesh: mesh the segmentation first (step 3).");
+      if (!d.hasTrajectory())
+        return QCoreApplication::translate("needlesteer::ui::Workflow", "Needs a planned path: plan the trajectory first (step 4).");
+      return {};
     case Step::Replay:
-      return QCoreApplication::translate("needlesteer::ui::Workflow",
-                                         "Not available yet: guidance and replay come with issue #7.");
+      return {};  // opens a recording: needs no case
   }
   return {};
 }

@@ -21,6 +21,7 @@
 //
 // Scenario: a plain struct with dotted-key overrides (applyOverride), the engine side of the JSON
 // scenario files of io/scenario_file.hpp (docs/scenario-format.md). SI units throughout.
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -140,7 +141,26 @@ struct ClosedLoopReport {
 // recording. Returning false cancels the run, which then ends with status "cancelled".
 using ClosedLoopObserver = std::function<bool(const ClosedLoopSample&)>;
 
+// What a live view, a recording or an operator needs of a run beyond the ground-truth samples. All
+// members are optional.
+struct ClosedLoopHooks {
+  ClosedLoopObserver sample;  // as above
+  // After each plant step, on the thread that steps the plant, with the plant scene and the desired
+  // trajectory embedded in it: copy what a view needs (needle nodes, tissue positions, stresses) and
+  // return; the plant does not move while it runs.
+  std::function<void(const ClosedLoopSample&, const Scene& plant, const Trajectory& plantTrajectory)> plant;
+  // After each controller command, on the simulation thread (the caller's), with the whole command
+  // report (E, J, dX, c, status) and the robot pose X it commands.
+  std::function<void(int command, const CommandReport& report, const Pose& commanded)> command;
+  // While *pause is true no command is computed and the plant's robot holds its pose (the operator's
+  // pause); the run waits, polling it and *cancel every few milliseconds.
+  const std::atomic<bool>* pause = nullptr;
+  // Set: the run ends at the next command or plant step with status "cancelled" (an operator's stop).
+  const std::atomic<bool>* cancel = nullptr;
+};
+
 Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space = JacobianSpace::constraint);
 Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space, const ClosedLoopObserver& observer);
+Result<ClosedLoopReport> runClosedLoop(const Scenario& scenario, JacobianSpace space, const ClosedLoopHooks& hooks);
 
 }  // namespace needlesteer::engine

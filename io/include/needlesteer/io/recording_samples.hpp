@@ -37,7 +37,7 @@ struct RobotPoseSample {
   std::string source = "robot";
 };
 
-struct MarkerObservation {
+struct RecordedMarker {
   int id = 0;
   engine::Vec3 position = engine::Vec3::Zero();  // [m]
 };
@@ -45,7 +45,7 @@ struct MarkerObservation {
 // The marker positions of one tracker frame.
 struct ObservationSample {
   double time = 0;
-  std::vector<MarkerObservation> markers;
+  std::vector<RecordedMarker> markers;
 };
 
 // The inverse controller after one command (engine::CommandReport). E and J are optional: a source

@@ -16,4 +16,11 @@ engine::Result<engine::Scenario> readScenarioFile(const std::string& path);
 // "paper" or a file.
 engine::Result<engine::Scenario> loadScenario(const std::string& nameOrPath);
 
+// The whole scenario as a file of this format: every field, both simulations in full ("plant" and
+// "controller", no "model"), the trajectory as points, doubles in their shortest form that reads back
+// exactly, so parseScenarioJson(toScenarioJson(s)) gives back s field by field. Without an obstacle it
+// writes "obstacle": null (the unused center and radius are not kept). Recordings store it as their
+// RecordingMetadata::scenarioJson.
+std::string toScenarioJson(const engine::Scenario& scenario);
+
 }  // namespace needlesteer::io

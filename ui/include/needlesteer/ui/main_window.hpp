@@ -10,6 +10,11 @@
 #include <QString>
 #include <QTimer>
 #include <array>
+#include <memory>
+#include <vector>
+
+#include "needlesteer/engine/closed_loop.hpp"
+#include "needlesteer/io/guidance_session.hpp"
 
 #include "needlesteer/ui/workflow_steps.hpp"
 
@@ -23,8 +28,13 @@ class QStackedWidget;
 
 namespace needlesteer::ui {
 
+class ArCameraView;
 class CaseDocument;
+class GuidePanel;
+class GuidePlots;
 class ImportPanel;
+class ReplayPanel;
+class RobotPanel;
 class MeshPanel;
 class PlanPanel;
 class ResliceView;
@@ -50,6 +60,13 @@ class MainWindow : public QMainWindow {
   SegmentPanel* segmentPanel() const { return segmentPanel_; }
   MeshPanel* meshPanel() const { return meshPanel_; }
   PlanPanel* planPanel() const { return planPanel_; }
+  GuidePanel* guidePanel() const { return guidePanel_; }
+  GuidePlots* guidePlots() const { return guidePlots_; }
+  RobotPanel* robotPanel() const { return robotPanel_; }
+  ArCameraView* arView() const { return arView_; }
+  ReplayPanel* replayPanel() const { return replayPanel_; }
+  QAction* emergencyStopAction() const { return emergencyStopAction_; }
+  QPushButton* emergencyStopButton() const { return emergencyStopButton_; }
   QAction* undoAction() const { return undoAction_; }
   QAction* redoAction() const { return redoAction_; }
 
@@ -82,12 +99,20 @@ class MainWindow : public QMainWindow {
   // Offers to restore the autosaved case when the last session ended without saving it.
   void offerRecovery();
   void showAbout();
+  // Stops the robot and the live session at once, in any step (the toolbar's button, Esc).
+  void emergencyStop();
 
  protected:
   void closeEvent(QCloseEvent* event) override;
 
  private:
   void createViews();
+  // The Guide and Replay steps (main_window_guidance.cpp).
+  void createGuidance();
+  void arrangeViews(Step step);
+  void showGuidanceFrame(const io::GuidanceFrame& frame);
+  void showReplayState(const std::vector<Eigen::Vector3d>& needle, const Eigen::Matrix3Xd& displacements,
+                       const engine::Scenario& scenario);
   void createPanels();
   void createActions();
   void createMenusAndToolbar();
@@ -129,6 +154,18 @@ class MainWindow : public QMainWindow {
   SegmentPanel* segmentPanel_ = nullptr;
   MeshPanel* meshPanel_ = nullptr;
   PlanPanel* planPanel_ = nullptr;
+  GuidePanel* guidePanel_ = nullptr;
+  GuidePlots* guidePlots_ = nullptr;
+  RobotPanel* robotPanel_ = nullptr;
+  ArCameraView* arView_ = nullptr;
+  ReplayPanel* replayPanel_ = nullptr;
+  std::array<QWidget*, 6> viewBoxes_{};  // the titled boxes of the six planning views
+  QWidget* arBox_ = nullptr;
+  QWidget* plotsBox_ = nullptr;
+  QAction* emergencyStopAction_ = nullptr;
+  QPushButton* emergencyStopButton_ = nullptr;
+  struct ReplayStress;  // the force field that gives a replayed state its stresses
+  std::unique_ptr<ReplayStress> replayStress_;
   QProgressBar* progress_ = nullptr;
   QPushButton* cancel_ = nullptr;
   QLabel* hint_ = nullptr;

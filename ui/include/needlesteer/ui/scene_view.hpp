@@ -62,6 +62,20 @@ class SceneView : public QWidget {
   void setCrosshair(const Eigen::Vector3d& mm);
   // Removes everything of the case (volume, surfaces, mesh, markers, trajectory, crosshair, demo items).
   void clearCase();
+
+  // The live items of the Guide and Replay steps (scene_view_live.cpp), all in metres: the deformed foam
+  // (rest mesh + current node positions) coloured by von Mises stress [Pa] on a fixed blue → red scale
+  // from 0 to `stressScale` (a fixed scale: colours mean the same from frame to frame), the needle, the
+  // desired trajectory in the deformed foam and the target. The VTK pipeline is built once per mesh; a
+  // frame only moves its points and changes its values, so updates keep up with 30 frames a second.
+  void showLiveState(const engine::TetMesh& rest, const Eigen::Matrix3Xd& positions,
+                     const std::vector<double>& vonMises, double stressScale,
+                     const std::vector<Eigen::Vector3d>& needle, const std::vector<Eigen::Vector3d>& trajectory,
+                     const Eigen::Vector3d& target);
+  void clearLiveState();
+  bool hasLiveState() const { return live_ != nullptr; }
+  // Frames rendered by showLiveState since the view was made (for the frame-rate readout).
+  long liveFramesRendered() const { return liveFrames_; }
   void resetCamera();
   // Renders now and returns the frame exactly as shown (used for screenshots and GUI tests).
   QImage grabFrame();
@@ -110,6 +124,9 @@ class SceneView : public QWidget {
   vtkSmartPointer<vtkProp> crosshair_;
   std::vector<vtkSmartPointer<vtkProp>> demo_;
   bool placement_ = false;
+  struct LiveItems;
+  std::unique_ptr<LiveItems> live_;
+  long liveFrames_ = 0;
   bool pressed_ = false;  // a left press seen in placement mode, not yet released
   QPointF pressPos_;
 };

@@ -1,0 +1,124 @@
+#pragma once
+// A live guidance session (the Guide step): the inverse controller and its plant simulation
+// (engine::runClosedLoop) on a worker thread, everything recorded (docs/recording-format.md), and the
+// latest state published for views and plots that poll it from the GUI thread at their own rate.
+//
+// The operator's controls: pause (no command, the robot holds its pose), resume, stop (the run ends at
+// the next command, status "cancelled"), and emergencyStop(): the same plus EMERGENCY to the robot at once,
+// from any thread, whatever the session is doing.
+//
+// With a robot link, each command's pose X is also sent to the robot (RobotLink::sendTarget, which
+// enforces the velocity limit and the workspace) while it is inserting; a robot that leaves the moving
+// states (fault, link lost, stopped from its own panel) stops the session. A tracking check (e.g.
+// TrackerReceiver's staleness) pauses the session while it fails; the operator resumes.
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "needlesteer/engine/closed_loop.hpp"
+#include "needlesteer/io/robot_link.hpp"
+
+namespace needlesteer::io {
+
+class RecordingWriter;
+
+struct GuidanceOptions {
+  engine::Scenario scenario = engine::paperScenario();
+  engine::JacobianSpace space = engine::JacobianSpace::constraint;
+  std::string recordingPath;        // empty: no recording (the GUI always gives one)
+  bool overwriteRecording = false;
+  std::string caseJson = "{}";      // stored in the recording's parameters
+  double frameRate = 30;            // at most this many frames a second are published [Hz]
+  int simulationStateEvery = 5;     // record the simulation state every this many plant steps (and the last)
+  RobotLink* robot = nullptr;       // not owned; must outlive the session
+  // Polled before each command: false pauses the session (stale tracking data).
+  std::function<bool()> trackingFresh;
+};
+
+// The latest state of the plant, for the 3D and AR views (SI units).
+struct GuidanceFrame {
+  int command = 0;
+  double time = 0;                     // [s] since the start
+  Eigen::Matrix3Xd tissue;             // the plant's node positions
+  std::vector<double> vonMises;        // per tetrahedron [Pa]
+  std::vector<engine::Vec3> needle;    // the plant needle's nodes, base to tip
+  std::vector<engine::Vec3> trajectory;  // the desired trajectory in the deformed plant
+  engine::Vec3 target = engine::Vec3::Zero();  // its end
+  engine::ClosedLoopSample sample;
+};
+
+// One point of the live plots per plant step.
+struct GuidancePlotPoint {
+  double time = 0;          // [s]
+  double depth = 0;         // [m]
+  double tipError = 0;      // [m]
+  bool inserted = false;
+  double commandsPerSecond = 0;  // of the controller, over the last second
+  double controllerForce = 0, plantForce = 0, contactForce = 0;  // [N]
+};
+
+enum class GuidanceState { running, paused, finished };
+
+class GuidanceSession {
+ public:
+  // Validates the scenario, creates the recording (errors name the file) and starts the worker.
+  static engine::Result<std::unique_ptr<GuidanceSession>> start(GuidanceOptions options);
+  ~GuidanceSession();  // stop() and join
+  GuidanceSession(const GuidanceSession&) = delete;
+  GuidanceSession& operator=(const GuidanceSession&) = delete;
+
+  void pause();
+  void resume();
+  void stop();
+  // stop(), and EMERGENCY to the robot now (on the caller's thread), whatever the state.
+  void emergencyStop();
+
+  GuidanceState state() const;
+  // Why the session paused or ended, in words ("paused by the operator", "tracking data stale", ...).
+  std::string reason() const;
+  // The plant's rest mesh (the views' geometry).
+  const engine::TetMesh& restMesh() const { return restMesh_; }
+  const engine::Scenario& scenario() const { return options_.scenario; }
+  const std::string& recordingPath() const { return options_.recordingPath; }
+
+  // The latest frame, if there is one newer than the last taken.
+  std::optional<GuidanceFrame> takeFrame();
+  // The plot points since the last call.
+  std::vector<GuidancePlotPoint> takePlotPoints();
+  // Once finished: the run's report or its error.
+  std::optional<engine::Result<engine::ClosedLoopReport>> result() const;
+  // Waits (bounded) for the end; true when finished.
+  bool wait(std::chrono::milliseconds timeout);
+
+ private:
+  explicit GuidanceSession(GuidanceOptions options);
+  void run();
+  void onCommand(int k, const engine::CommandReport& r, const engine::Pose& commanded);
+  void onPlant(const engine::ClosedLoopSample& s, const engine::Scene& plant, const engine::Trajectory& trajectory);
+  void event(const std::string& kind, const std::string& message);
+  void setReason(const std::string& why);
+
+  GuidanceOptions options_;
+  engine::TetMesh restMesh_;
+  std::unique_ptr<RecordingWriter> recording_;
+  std::atomic<bool> pause_{false}, cancel_{false}, finished_{false};
+  bool robotWasMoving_ = false;  // worker thread only
+  std::vector<double> commandTimes_;  // worker thread: wall times of the last second's commands
+  int plantSteps_ = 0;                // worker thread
+  std::chrono::steady_clock::time_point started_, lastFrame_;
+
+  mutable std::mutex mutex_;  // guards what follows
+  std::optional<GuidanceFrame> frame_;
+  std::vector<GuidancePlotPoint> plot_;
+  std::optional<engine::Result<engine::ClosedLoopReport>> result_;
+  std::string reason_;
+  std::thread worker_;
+};
+
+}  // namespace needlesteer::io

@@ -1,0 +1,261 @@
+#include "needlesteer/io/guidance_session.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "needlesteer/io/recording_writer.hpp"
+#include "needlesteer/io/robot_state.hpp"
+#include "needlesteer/io/scenario_file.hpp"
+
+namespace needlesteer::io {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point from, Clock::time_point to) { return std::chrono::duration<double>(to - from).count(); }
+
+std::string parametersJson(const GuidanceOptions& o) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, R"({"jacobian_space":"%s","frame_rate":%.17g,"simulation_state_every":%d,"robot":%s,"case":)",
+                engine::toString(o.space), o.frameRate, o.simulationStateEvery, o.robot ? "true" : "false");
+  return std::string(buf) + (o.caseJson.empty() ? "{}" : o.caseJson) + "}";
+}
+
+}  // namespace
+
+engine::Result<std::unique_ptr<GuidanceSession>> GuidanceSession::start(GuidanceOptions options) {
+  if (engine::Status st = engine::validate(options.scenario); !st) return engine::makeError("guidance: " + st.error());
+  if (!(options.frameRate > 0)) return engine::makeError("guidance: the frame rate must be positive");
+  if (options.simulationStateEvery < 1) return engine::makeError("guidance: simulation_state_every must be at least 1");
+  std::unique_ptr<GuidanceSession> s(new GuidanceSession(std::move(options)));
+  s->restMesh_ = engine::sceneDescription(s->options_.scenario.plant).mesh;
+  if (!s->options_.recordingPath.empty()) {
+    RecordingMetadata meta;
+    meta.scenarioJson = toScenarioJson(s->options_.scenario);
+    meta.parametersJson = parametersJson(s->options_);
+    RecordingWriterOptions wo;
+    wo.overwrite = s->options_.overwriteRecording;
+    auto w = RecordingWriter::create(s->options_.recordingPath, std::move(meta), wo);
+    if (!w) return engine::makeError(w.error());
+    s->recording_ = std::move(w).value();
+  }
+  s->started_ = Clock::now();
+  s->event("status", "progressing");
+  s->worker_ = std::thread([p = s.get()] { p->run(); });
+  return s;
+}
+
+GuidanceSession::GuidanceSession(GuidanceOptions options) : options_(std::move(options)) {}
+
+GuidanceSession::~GuidanceSession() {
+  stop();
+  if (worker_.joinable()) worker_.join();
+}
+
+void GuidanceSession::pause() {
+  if (finished_ || pause_.exchange(true)) return;
+  setReason("paused by the operator");
+  event("pause", "paused by the operator");
+}
+
+void GuidanceSession::resume() {
+  if (finished_ || !pause_.exchange(false)) return;
+  setReason({});
+  event("resume", "resumed by the operator");
+}
+
+void GuidanceSession::stop() {
+  if (finished_ || cancel_.exchange(true)) return;
+  setReason("stopped by the operator");
+  event("stop", "stopped by the operator");
+}
+
+void GuidanceSession::emergencyStop() {
+  // The robot first: nothing on this path waits for the worker.
+  if (options_.robot) {
+    if (engine::Status st = options_.robot->request(RobotAction::emergencyStop); !st)
+      event("emergency_stop", "EMERGENCY refused by the robot link: " + st.error());
+  }
+  const bool wasStopped = cancel_.exchange(true);
+  setReason("emergency stop");
+  if (!wasStopped || !finished_) event("emergency_stop", "emergency stop by the operator");
+}
+
+GuidanceState GuidanceSession::state() const {
+  if (finished_) return GuidanceState::finished;
+  return pause_ ? GuidanceState::paused : GuidanceState::running;
+}
+
+std::string GuidanceSession::reason() const {
+  std::lock_guard lock(mutex_);
+  return reason_;
+}
+
+void GuidanceSession::setReason(const std::string& why) {
+  std::lock_guard lock(mutex_);
+  reason_ = why;
+}
+
+std::optional<GuidanceFrame> GuidanceSession::takeFrame() {
+  std::lock_guard lock(mutex_);
+  std::optional<GuidanceFrame> f = std::move(frame_);
+  frame_.reset();
+  return f;
+}
+
+std::vector<GuidancePlotPoint> GuidanceSession::takePlotPoints() {
+  std::lock_guard lock(mutex_);
+  std::vector<GuidancePlotPoint> out;
+  out.swap(plot_);
+  return out;
+}
+
+std::optional<engine::Result<engine::ClosedLoopReport>> GuidanceSession::result() const {
+  std::lock_guard lock(mutex_);
+  return result_;
+}
+
+bool GuidanceSession::wait(std::chrono::milliseconds timeout) {
+  const auto end = Clock::now() + timeout;
+  while (!finished_ && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return finished_;
+}
+
+void GuidanceSession::event(const std::string& kind, const std::string& message) {
+  if (recording_) recording_->add(EventSample{recording_->now(), kind, message});
+}
+
+void GuidanceSession::onCommand(int k, const engine::CommandReport& r, const engine::Pose& commanded) {
+  const double now = seconds(started_, Clock::now());
+  commandTimes_.push_back(now);
+  commandTimes_.erase(commandTimes_.begin(),
+                      std::find_if(commandTimes_.begin(), commandTimes_.end(), [&](double t) { return t >= now - 1.0; }));
+  if (recording_) {
+    const double t = recording_->now();
+    recording_->add(RobotCommandSample{t, k, commanded, r.command});
+    ControllerStateSample c;
+    c.time = t;
+    c.command = k;
+    c.status = r.status;
+    c.c = r.c;
+    c.error = r.error;
+    c.jacobian = r.jacobian;
+    c.delta = r.command;
+    c.tipError = r.trajectoryDistance;
+    c.depth = r.depth;
+    recording_->add(std::move(c));
+  }
+  // The robot follows the commands while it is inserting; a robot that stops moving stops the session.
+  if (RobotLink* robot = options_.robot) {
+    const RobotState rs = robot->state();
+    if (rs == RobotState::inserting) {
+      robotWasMoving_ = true;
+      if (engine::Status st = robot->sendTarget(commanded); !st) event("robot", "target refused: " + st.error());
+    } else if (robotWasMoving_ && !robotMayMove(rs)) {
+      const std::string why = "the robot left the insertion (" + std::string(robotStateName(rs)) + ")";
+      setReason(why);
+      event("fault", why);
+      cancel_ = true;
+    }
+  }
+  if (options_.trackingFresh && !options_.trackingFresh() && !pause_.exchange(true)) {
+    setReason("tracking data stale");
+    event("pause", "tracking data stale");
+  }
+}
+
+void GuidanceSession::onPlant(const engine::ClosedLoopSample& s, const engine::Scene& plant,
+                              const engine::Trajectory& trajectory) {
+  const auto wall = Clock::now();
+  ++plantSteps_;
+  const Eigen::Matrix3Xd& x = plant.tissue().positions();
+  const auto& beam = plant.needle();
+  if (recording_) {
+    const double t = recording_->now();
+    recording_->add(RobotPoseSample{t, plant.robotPose(), "plant"});
+    ObservationSample obs;
+    obs.time = t;
+    const auto& model = plant.observations().modelPoints();
+    for (std::size_t i = 0; i < model.size(); ++i) obs.markers.push_back({static_cast<int>(i), model[i].position(x)});
+    recording_->add(std::move(obs));
+    if ((plantSteps_ - 1) % options_.simulationStateEvery == 0) {
+      SimulationStateSample sim;
+      sim.time = t;
+      sim.command = s.command;
+      sim.needleNodes.resize(3, beam.nodeCount());
+      for (int i = 0; i < beam.nodeCount(); ++i) sim.needleNodes.col(i) = beam.position(i);
+      sim.tissueDisplacements = x;
+      for (int i = 0; i < x.cols(); ++i) sim.tissueDisplacements.col(i) -= restMesh_.nodes[static_cast<std::size_t>(i)];
+      recording_->add(std::move(sim));
+    }
+  }
+  GuidancePlotPoint p;
+  p.time = seconds(started_, wall);
+  p.depth = s.depth;
+  p.tipError = s.tipError;
+  p.inserted = s.inserted;
+  p.commandsPerSecond = static_cast<double>(commandTimes_.size());
+  p.controllerForce = s.controllerForce;
+  p.plantForce = s.plantForce;
+  p.contactForce = s.contactForce;
+  const bool frameDue = seconds(lastFrame_, wall) >= 1.0 / options_.frameRate;
+  std::optional<GuidanceFrame> f;
+  if (frameDue) {
+    lastFrame_ = wall;
+    f.emplace();
+    f->command = s.command;
+    f->time = p.time;
+    f->tissue = x;
+    f->vonMises = plant.tissue().field().vonMisesStress(x);
+    for (int i = 0; i < beam.nodeCount(); ++i) f->needle.push_back(beam.position(i));
+    for (int j = 0; j < trajectory.size(); ++j) f->trajectory.push_back(trajectory.vertex(j, x));
+    if (!f->trajectory.empty()) f->target = f->trajectory.back();
+    f->sample = s;
+  }
+  std::lock_guard lock(mutex_);
+  plot_.push_back(p);
+  if (plot_.size() > 100000) plot_.erase(plot_.begin(), plot_.begin() + 50000);  // nobody polls: bounded
+  if (f) frame_ = std::move(f);
+}
+
+void GuidanceSession::run() {
+  engine::ClosedLoopHooks hooks;
+  hooks.pause = &pause_;
+  hooks.cancel = &cancel_;
+  hooks.command = [this](int k, const engine::CommandReport& r, const engine::Pose& x) { onCommand(k, r, x); };
+  hooks.plant = [this](const engine::ClosedLoopSample& s, const engine::Scene& p, const engine::Trajectory& t) {
+    onPlant(s, p, t);
+  };
+  engine::Result<engine::ClosedLoopReport> r = engine::makeError("guidance: not run");
+  try {
+    r = engine::runClosedLoop(options_.scenario, options_.space, hooks);
+  } catch (const std::exception& e) {
+    r = engine::makeError(std::string("guidance: ") + e.what());
+  }
+  std::string status = r ? r->status : "error";
+  std::string message = r ? r->message : r.error();
+  // Anything but a reached target leaves the robot stopped: a stuck controller, a diverged plant, an error.
+  if (r && r->finite == false) {
+    status = "diverged";
+    message = "the simulation diverged (non-finite values)";
+  }
+  if (options_.robot && status != "reached" && robotMayMove(options_.robot->state())) {
+    if (engine::Status st = options_.robot->request(RobotAction::stop); !st) event("robot", "STOP refused: " + st.error());
+  }
+  {
+    std::lock_guard lock(mutex_);
+    if (reason_.empty() || status != "cancelled") reason_ = message;
+    result_ = std::move(r);
+  }
+  event("status", status);
+  if (recording_) {
+    if (engine::Status st = recording_->close(); !st) {
+      std::lock_guard lock(mutex_);
+      reason_ += " (recording: " + st.error() + ")";
+    }
+  }
+  finished_ = true;
+}
+
+}  // namespace needlesteer::io

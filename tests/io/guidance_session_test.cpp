@@ -1,0 +1,172 @@
+// The live guidance session: the closed loop on its worker thread, its recording read back by the
+// recording reader, the operator's controls and the robot link's faults.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "robot_test_support.hpp"
+#include "needlesteer/io/guidance_session.hpp"
+#include "needlesteer/io/recording_reader.hpp"
+#include "needlesteer/io/robot_igtl_link.hpp"
+#include "needlesteer/io/robot_sim_server.hpp"
+#include "needlesteer/io/robot_simulated_link.hpp"
+#include "needlesteer/io/scenario_file.hpp"
+
+namespace needlesteer::io {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+fs::path tempFile(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("needlesteer-guidance-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::remove(dir / name);
+  return dir / name;
+}
+
+engine::Scenario shortScenario(int commands) {
+  engine::Scenario s = engine::paperScenario();
+  s.maxCommands = commands;
+  return s;
+}
+
+// The simulated robot, starting where the plant's needle base is (the robot frame is the plant's).
+engine::Result<std::unique_ptr<SimulatedRobotLink>> robotAtTheNeedleBase(const engine::Scenario& scenario) {
+  RobotSimOptions sim;
+  sim.home = engine::sceneDescription(scenario.plant).needleBase;
+  return SimulatedRobotLink::create(sim);
+}
+
+// Everything the session recorded is what the engine's report says happened, read back from the file.
+TEST(GuidanceSession, RecordsEveryCommandAndTheFinalStateOfThePlant) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(25);
+  o.recordingPath = tempFile("run.nsrec").string();
+  o.simulationStateEvery = 1;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE((*s)->wait(120s));
+  const auto r = (*s)->result();
+  ASSERT_TRUE(r && r->ok()) << (r ? r->error() : "no result");
+  const engine::ClosedLoopReport& rep = r->value();
+  EXPECT_EQ(rep.commands, 25);
+  EXPECT_EQ(rep.status, "progressing");  // max_commands reached, not at the target yet
+
+  auto reader = RecordingReader::open(o.recordingPath);
+  ASSERT_TRUE(reader) << reader.error();
+  auto sum = reader->summary();
+  ASSERT_TRUE(sum) << sum.error();
+  EXPECT_EQ(sum->commands, 25u);
+  EXPECT_EQ(sum->controllerStates, 25u);
+  EXPECT_EQ(sum->poses, rep.samples.size());
+  EXPECT_EQ(sum->simulationStates, rep.samples.size());
+  EXPECT_EQ(sum->status, "progressing");
+  EXPECT_EQ(sum->dropped, 0u);
+  // The scenario it ran is in the file.
+  auto back = parseScenarioJson(reader->metadata().scenarioJson, "recording");
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(back->maxCommands, 25);
+  // The last simulation state is the plant's needle at the end (the report's shaft, from the engine).
+  auto all = reader->samples();
+  ASSERT_TRUE(all) << all.error();
+  const auto& last = all->simulationStates.back();
+  ASSERT_EQ(last.needleNodes.cols(), static_cast<long>(rep.plantShaft.size()));
+  for (std::size_t i = 0; i < rep.plantShaft.size(); ++i) {
+    const engine::Vec3 node = last.needleNodes.col(static_cast<long>(i));
+    const double apart = (node - rep.plantShaft[i]).norm();
+    EXPECT_LT(apart, 1e-12) << "node " << i;
+  }
+  EXPECT_EQ(last.tissueDisplacements.cols(), static_cast<long>((*s)->restMesh().nodes.size()));
+  // Each command's dX is the one the plant's samples report.
+  ASSERT_EQ(all->commands.size(), rep.samples.size());
+  for (std::size_t i = 0; i < rep.samples.size(); ++i) {
+    const engine::Vec6 d = all->commands[i].delta - rep.samples[i].command6;
+    const double apart = d.norm();
+    EXPECT_EQ(apart, 0.0) << "command " << i;
+  }
+  ASSERT_TRUE(all->controllerStates.back().error.has_value());
+  ASSERT_TRUE(all->controllerStates.back().jacobian.has_value());
+}
+
+// The views' frame: the plant's state, one stress per tetrahedron, bounded in rate.
+TEST(GuidanceSession, PublishesFramesAndPlotPoints) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(15);
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE((*s)->wait(120s));
+  auto f = (*s)->takeFrame();
+  ASSERT_TRUE(f.has_value());
+  const auto& mesh = (*s)->restMesh();
+  EXPECT_EQ(f->vonMises.size(), mesh.tets.size());
+  EXPECT_EQ(f->tissue.cols(), static_cast<long>(mesh.nodes.size()));
+  EXPECT_FALSE(f->needle.empty());
+  EXPECT_EQ(f->trajectory.size(), o.scenario.trajectory.size());
+  for (double v : f->vonMises) EXPECT_TRUE(std::isfinite(v) && v >= 0);
+  EXPECT_FALSE((*s)->takeFrame().has_value());  // taken: none newer
+  EXPECT_EQ((*s)->takePlotPoints().size(), 15u);
+  EXPECT_TRUE((*s)->takePlotPoints().empty());
+}
+
+// A session paused by stale tracking waits without computing; the operator's stop ends it.
+TEST(GuidanceSession, StaleTrackingPausesAndStopEndsIt) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(3000);
+  std::atomic<int> polls{0};
+  o.trackingFresh = [&] { return ++polls < 5; };  // stale from the fifth command on
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE(test::waitFor([&] { return (*s)->state() == GuidanceState::paused; }, 60s));
+  EXPECT_EQ((*s)->reason(), "tracking data stale");
+  const int seen = polls;
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(polls.load(), seen);  // no command while paused
+  (*s)->stop();
+  ASSERT_TRUE((*s)->wait(30s));
+  ASSERT_TRUE((*s)->result()->ok());
+  EXPECT_EQ((*s)->result()->value().status, "cancelled");
+  EXPECT_EQ((*s)->reason(), "stopped by the operator");
+  EXPECT_LE((*s)->result()->value().commands, 5);
+}
+
+// With a robot: the commands go to it while it inserts, and the emergency stop stops it and the session.
+TEST(GuidanceSession, EmergencyStopStopsTheRobotAndTheSession) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(3000);
+  auto robot = robotAtTheNeedleBase(o.scenario);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  ASSERT_TRUE(test::bringToInserting(link));
+  o.robot = &link;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 10; }, 60s));
+  (*s)->emergencyStop();
+  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().phase() == "EMERGENCY"; }, 2000ms));
+  ASSERT_TRUE((*s)->wait(30s));
+  EXPECT_EQ((*s)->result()->value().status, "cancelled");
+  EXPECT_EQ((*s)->reason(), "emergency stop");
+}
+
+// A robot that faults (its link lost) stops the session.
+TEST(GuidanceSession, ARobotFaultStopsTheSession) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(3000);
+  auto robot = robotAtTheNeedleBase(o.scenario);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  ASSERT_TRUE(test::bringToInserting(link));
+  o.robot = &link;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 5; }, 60s));
+  (*robot)->robot().dropClient();
+  ASSERT_TRUE(test::reachState(link, RobotState::fault));
+  ASSERT_TRUE((*s)->wait(30s));
+  EXPECT_EQ((*s)->result()->value().status, "cancelled");
+  EXPECT_EQ((*s)->reason(), "the robot left the insertion (fault)");
+}
+
+}  // namespace
+}  // namespace needlesteer::io

@@ -1,0 +1,166 @@
+// The Guide step through the main window: the demo case's path inserted live with the simulated robot
+// (a real OpenIGTLink server on 127.0.0.1) following the commands, the 3D view and the plots updated,
+// and the emergency stop (the toolbar button and Esc) stopping the robot and the session; the session's
+// recording read back by the recording reader.
+#include <QApplication>
+#include <QDir>
+#include <QLabel>
+#include <QPushButton>
+#include <QStatusBar>
+#include <QSignalSpy>
+#include <QStandardPaths>
+#include <QSurfaceFormat>
+#include <QTest>
+#include <QTemporaryDir>
+#include <QVTKOpenGLNativeWidget.h>
+#include <QtCharts/QLineSeries>
+
+#include "needlesteer/io/recording_reader.hpp"
+#include "needlesteer/io/robot_simulated_link.hpp"
+#include "needlesteer/ui/guide_panel.hpp"
+#include "needlesteer/ui/guide_plots.hpp"
+#include "needlesteer/ui/main_window.hpp"
+#include "needlesteer/ui/robot_panel.hpp"
+#include "needlesteer/ui/scene_view.hpp"
+
+using namespace needlesteer;
+using ui::MainWindow;
+using ui::Step;
+
+namespace {
+
+// Pixels of the stress scale's colours: saturated blue … red, unlike the grey-blue background.
+int stressPixels(const QImage& img) {
+  int n = 0;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) {
+      const QColor c = img.pixelColor(x, y);
+      if (c.hsvSaturation() > 140 && c.value() > 120) ++n;
+    }
+  return n;
+}
+
+// Connects, initialises and starts the robot behind the robot panel.
+bool startRobot(ui::RobotPanel* panel) {
+  for (auto [action, state] : {std::pair{io::RobotAction::connect, io::RobotState::connected},
+                               std::pair{io::RobotAction::initialize, io::RobotState::ready},
+                               std::pair{io::RobotAction::start, io::RobotState::inserting}}) {
+    if (!panel->link()->request(action)) return false;
+    if (!QTest::qWaitFor([&] { return panel->state() == state; }, 5000)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+class GuideStepTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() {
+    QVERIFY(tmp_.isValid());
+    QDir().mkpath(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR));
+  }
+
+  void liveInsertionWithTheRobotAndTheEmergencyStop() {
+    MainWindow w;
+    w.resize(1500, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.emergencyStopButton()->isVisible());  // in every step
+    w.openDemoCase();
+    w.waitForIdle();
+    QVERIFY2(w.lastError().isEmpty(), qPrintable(w.lastError()));
+    QVERIFY(w.goToStep(Step::Guide));
+    QVERIFY(w.emergencyStopButton()->isVisible());
+
+    // The simulated robot starts where the plant's needle base is, in the plant's frame.
+    io::RobotSimOptions sim;
+    sim.home = engine::sceneDescription(engine::paperScenario().plant).needleBase;
+    auto robot = io::SimulatedRobotLink::create(sim);
+    QVERIFY2(robot, robot ? "" : robot.error().c_str());
+    io::SimulatedRobotLink* simulated = robot->get();
+    w.robotPanel()->setLink(std::move(robot).value());
+    QVERIFY(startRobot(w.robotPanel()));
+
+    w.guidePanel()->setRecordingFolder(tmp_.path());
+    QVERIFY(w.guidePanel()->startButton()->isEnabled());
+    QTest::mouseClick(w.guidePanel()->startButton(), Qt::LeftButton);
+    QVERIFY(w.guidePanel()->session() != nullptr);
+    QVERIFY(!w.guidePanel()->startButton()->isEnabled());
+    QVERIFY(w.guidePanel()->stopButton()->isEnabled());
+    // The views follow: plots fill, the foam is drawn coloured by stress, the robot receives targets.
+    QVERIFY(QTest::qWaitFor([&] { return w.guidePlots()->pointCount() >= 30; }, 60000));
+    // Pause holds: no new plot point, no new target while paused.
+    QTest::mouseClick(w.guidePanel()->pauseButton(), Qt::LeftButton);
+    QVERIFY2(QTest::qWaitFor([&] { return w.guidePanel()->session()->state() == io::GuidanceState::paused; }, 2000),
+             qPrintable(w.guidePanel()->statusLabel()->text()));
+    QCOMPARE(w.guidePanel()->pauseButton()->text(), QStringLiteral("Resume"));
+    QTest::qWait(100);
+    const int before = w.guidePlots()->pointCount();
+    const auto targets = simulated->robot().targetsReceived();
+    QTest::qWait(300);
+    QCOMPARE(w.guidePlots()->pointCount(), before);
+    QCOMPARE(simulated->robot().targetsReceived(), targets);
+    QVERIFY(w.sceneView()->hasLiveState());
+    QVERIFY(targets > 10);
+    QVERIFY(w.guidePlots()->series(1)->count() > 0);
+    const QImage frame = w.sceneView()->grabFrame();
+    frame.save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/guide_step_3d.png"));
+    w.grab().save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/guide_step.png"));
+    QVERIFY2(stressPixels(frame) > 500, qPrintable(QString::number(stressPixels(frame))));
+
+    // Esc: the emergency stop, whatever has the focus (here while paused: the session is surely not over).
+    QSignalSpy finished(w.guidePanel(), &ui::GuidePanel::finished);
+    // Shortcuts go to the active window (xvfb has no window manager to activate it).
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QTest::keyClick(w.guidePanel()->stopButton(), Qt::Key_Escape);
+    QVERIFY2(QTest::qWaitFor([&] { return simulated->robot().phase() == "EMERGENCY"; }, 2000),
+             qPrintable(QString::fromStdString(simulated->robot().phase()) + " / " + w.statusBar()->currentMessage()));
+    QVERIFY(finished.wait(10000) || finished.count() == 1);
+    QCOMPARE(finished.at(0).at(0).toString(), QStringLiteral("cancelled"));
+    QCOMPARE(QString::fromStdString(w.guidePanel()->session()->reason()), QStringLiteral("emergency stop"));
+    QVERIFY(w.guidePanel()->startButton()->isEnabled());
+
+    // Everything was recorded.
+    const QString path = w.guidePanel()->lastRecording();
+    auto reader = io::RecordingReader::open(path.toStdString());
+    QVERIFY2(reader, reader ? "" : reader.error().c_str());
+    auto summary = reader->summary();
+    QVERIFY(summary);
+    QVERIFY(summary->commands >= 30);
+    QCOMPARE(QString::fromStdString(summary->status), QStringLiteral("cancelled"));
+    auto samples = reader->samples();
+    QVERIFY(samples);
+    bool emergency = false;
+    for (const auto& e : samples->events) emergency = emergency || e.kind == "emergency_stop";
+    QVERIFY(emergency);
+  }
+
+  void emergencyButtonWorksWithoutASession() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    io::RobotSimOptions sim;
+    auto robot = io::SimulatedRobotLink::create(sim);
+    QVERIFY(robot);
+    io::SimulatedRobotLink* simulated = robot->get();
+    w.robotPanel()->setLink(std::move(robot).value());
+    QVERIFY(startRobot(w.robotPanel()));
+    QTest::mouseClick(w.emergencyStopButton(), Qt::LeftButton);
+    QVERIFY(QTest::qWaitFor([&] { return simulated->robot().phase() == "EMERGENCY"; }, 2000));
+  }
+
+ private:
+  QTemporaryDir tmp_;
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  QStandardPaths::setTestModeEnabled(true);
+  GuideStepTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "guide_step_test.moc"

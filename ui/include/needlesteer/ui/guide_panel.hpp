@@ -1,0 +1,84 @@
+#pragma once
+// The Guide step's panel: starts, pauses, resumes and stops the live guidance session
+// (io::GuidanceSession: the controller and its plant on a worker thread, recorded), polls it at the
+// view rate and hands each new frame to the views (frameReady) and the plot points to the plots. With a
+// robot link (the robot panel's), each command also goes to the robot while it is inserting.
+#include <QElapsedTimer>
+#include <QTimer>
+#include <QWidget>
+#include <memory>
+
+#include "needlesteer/io/guidance_session.hpp"
+
+class QCheckBox;
+class QLabel;
+class QPushButton;
+
+namespace needlesteer::ui {
+
+class GuidePlots;
+
+class GuidePanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit GuidePanel(GuidePlots* plots, QWidget* parent = nullptr);
+  ~GuidePanel() override;
+
+  // What the next session runs (the planned case as a scenario) and what its recording is named after.
+  void setScenario(const engine::Scenario& scenario, const QString& caseName, const std::string& caseJson = "{}");
+  bool hasScenario() const { return hasScenario_; }
+  // The robot the commands go to while it inserts (not owned; nullptr: simulation only).
+  void setRobotLink(io::RobotLink* link) { robot_ = link; }
+  // Where recordings go (default: the application's data folder, recordings/).
+  void setRecordingFolder(const QString& folder) { recordingFolder_ = folder; }
+  QString recordingFolder() const { return recordingFolder_; }
+
+  io::GuidanceSession* session() const { return session_.get(); }
+  QString lastRecording() const { return lastRecording_; }
+  QPushButton* startButton() const { return start_; }
+  QPushButton* pauseButton() const { return pause_; }
+  QPushButton* stopButton() const { return stop_; }
+  QLabel* statusLabel() const { return status_; }
+  double viewFps() const { return fps_; }
+  // The top of the stress colour scale: the largest von Mises stress seen in this session [Pa].
+  double stressScale() const;
+
+ public slots:
+  bool startSession();
+  void togglePause();
+  void stopSession();
+  // Stops the session at once (and STOP to the robot through the session); safe in any state.
+  void emergencyStop();
+
+ signals:
+  void frameReady(const io::GuidanceFrame& frame);
+  void started();
+  // The session ended: its status ("reached", "cancelled", ...) and the recording's path.
+  void finished(const QString& status, const QString& recording);
+  void failed(const QString& message);
+
+ private:
+  void poll();
+  void refresh();
+
+  GuidePlots* plots_ = nullptr;
+  engine::Scenario scenario_;
+  bool hasScenario_ = false;
+  QString caseName_;
+  std::string caseJson_ = "{}";
+  io::RobotLink* robot_ = nullptr;
+  QString recordingFolder_;
+  QString lastRecording_;
+  std::unique_ptr<io::GuidanceSession> session_;
+  QTimer timer_;
+  QElapsedTimer fpsClock_;
+  int framesSinceFps_ = 0;
+  double fps_ = 0;
+  double stressScale_ = 0;
+
+  QPushButton *start_ = nullptr, *pause_ = nullptr, *stop_ = nullptr;
+  QCheckBox* followRobot_ = nullptr;
+  QLabel *status_ = nullptr, *readout_ = nullptr, *recordingLabel_ = nullptr;
+};
+
+}  // namespace needlesteer::ui

@@ -1,0 +1,197 @@
+#include "needlesteer/ui/guide_panel.hpp"
+
+#include <QCheckBox>
+#include <QDateTime>
+#include <QDir>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QRegularExpression>
+#include <QStandardPaths>
+#include <QVBoxLayout>
+
+#include "needlesteer/ui/guide_plots.hpp"
+
+namespace needlesteer::ui {
+
+namespace {
+constexpr int kPollMs = 15;  // the views take a new frame as soon as there is one (the session publishes ≤ 30/s)
+constexpr double kMm = 1000.0;
+}  // namespace
+
+GuidePanel::GuidePanel(GuidePlots* plots, QWidget* parent) : QWidget(parent), plots_(plots) {
+  recordingFolder_ = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/recordings");
+  auto* layout = new QVBoxLayout(this);
+  auto* intro = new QLabel(tr("Live insertion along the planned path: the inverse controller drives the "
+                              "simulated foam (and the robot, when it is inserting). Everything is recorded."),
+                           this);
+  intro->setWordWrap(true);
+  layout->addWidget(intro);
+  auto* buttons = new QHBoxLayout();
+  start_ = new QPushButton(tr("Start"), this);
+  pause_ = new QPushButton(tr("Pause"), this);
+  stop_ = new QPushButton(tr("Stop"), this);
+  start_->setToolTip(tr("Start a live insertion of the planned path (recorded)"));
+  pause_->setToolTip(tr("Hold: no new command, the needle stays where it is"));
+  stop_->setToolTip(tr("End the insertion here"));
+  for (QPushButton* b : {start_, pause_, stop_}) buttons->addWidget(b);
+  layout->addLayout(buttons);
+  followRobot_ = new QCheckBox(tr("Send the commands to the robot while it is inserting"), this);
+  followRobot_->setChecked(true);
+  layout->addWidget(followRobot_);
+  status_ = new QLabel(this);
+  status_->setObjectName(QStringLiteral("guideStatus"));
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  readout_ = new QLabel(this);
+  readout_->setObjectName(QStringLiteral("guideReadout"));
+  readout_->setTextFormat(Qt::RichText);
+  layout->addWidget(readout_);
+  recordingLabel_ = new QLabel(this);
+  recordingLabel_->setWordWrap(true);
+  recordingLabel_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  layout->addWidget(recordingLabel_);
+  layout->addStretch(1);
+  connect(start_, &QPushButton::clicked, this, &GuidePanel::startSession);
+  connect(pause_, &QPushButton::clicked, this, &GuidePanel::togglePause);
+  connect(stop_, &QPushButton::clicked, this, &GuidePanel::stopSession);
+  timer_.setInterval(kPollMs);
+  connect(&timer_, &QTimer::timeout, this, &GuidePanel::poll);
+  refresh();
+}
+
+GuidePanel::~GuidePanel() {
+  timer_.stop();
+  if (session_) session_->stop();
+}
+
+void GuidePanel::setScenario(const engine::Scenario& scenario, const QString& caseName, const std::string& caseJson) {
+  scenario_ = scenario;
+  caseName_ = caseName;
+  caseJson_ = caseJson;
+  hasScenario_ = scenario.trajectory.size() >= 2;
+  refresh();
+}
+
+bool GuidePanel::startSession() {
+  if (!hasScenario_ || (session_ && session_->state() != io::GuidanceState::finished)) return false;
+  if (!QDir().mkpath(recordingFolder_)) {
+    emit failed(tr("Cannot create the recordings folder %1").arg(recordingFolder_));
+    return false;
+  }
+  QString base = caseName_.isEmpty() ? QStringLiteral("session") : caseName_;
+  base.replace(QRegularExpression(QStringLiteral("[^A-Za-z0-9_.-]")), QStringLiteral("_"));
+  const QString path = QDir(recordingFolder_).filePath(
+      base + QDateTime::currentDateTimeUtc().toString(QStringLiteral("-yyyyMMdd-hhmmss-zzz")) + QStringLiteral(".nsrec"));
+  io::GuidanceOptions o;
+  o.scenario = scenario_;
+  o.recordingPath = path.toStdString();
+  o.caseJson = caseJson_;
+  o.robot = followRobot_->isChecked() ? robot_ : nullptr;
+  auto s = io::GuidanceSession::start(std::move(o));
+  if (!s) {
+    emit failed(tr("The insertion could not start: %1").arg(QString::fromStdString(s.error())));
+    return false;
+  }
+  session_ = std::move(s).value();
+  lastRecording_ = path;
+  plots_->clear();
+  stressScale_ = 0;
+  framesSinceFps_ = 0;
+  fps_ = 0;
+  fpsClock_.start();
+  timer_.start();
+  recordingLabel_->setText(tr("Recording to %1").arg(QDir::toNativeSeparators(path)));
+  refresh();
+  emit started();
+  return true;
+}
+
+void GuidePanel::togglePause() {
+  if (!session_) return;
+  if (session_->state() == io::GuidanceState::paused) {
+    session_->resume();
+  } else {
+    session_->pause();
+  }
+  refresh();
+}
+
+void GuidePanel::stopSession() {
+  if (session_) session_->stop();
+  refresh();
+}
+
+void GuidePanel::emergencyStop() {
+  if (session_) session_->emergencyStop();
+  refresh();
+}
+
+void GuidePanel::poll() {
+  if (!session_) return;
+  plots_->append(session_->takePlotPoints());
+  if (auto f = session_->takeFrame()) {
+    // A stress scale that only grows: a colour means the same stress all along the insertion.
+    for (double v : f->vonMises) stressScale_ = std::max(stressScale_, v);
+    ++framesSinceFps_;
+    const qint64 ms = fpsClock_.elapsed();
+    if (ms >= 1000) {
+      fps_ = framesSinceFps_ * 1000.0 / static_cast<double>(ms);
+      framesSinceFps_ = 0;
+      fpsClock_.restart();
+    }
+    const auto& s = f->sample;
+    readout_->setText(tr("Command %1 · depth <b>%2 mm</b> · tip error <b>%3 mm</b> · %4 frames/s")
+                          .arg(s.command)
+                          .arg(s.depth * kMm, 0, 'f', 1)
+                          .arg(s.tipError * kMm, 0, 'f', 2)
+                          .arg(fps_, 0, 'f', 0));
+    emit frameReady(*f);
+  }
+  if (session_->state() == io::GuidanceState::finished) {
+    timer_.stop();
+    plots_->append(session_->takePlotPoints());
+    const auto r = session_->result();
+    const QString status = r && r->ok() ? QString::fromStdString(r->value().status) : QStringLiteral("error");
+    refresh();
+    emit finished(status, lastRecording_);
+    return;
+  }
+  refresh();
+}
+
+double GuidePanel::stressScale() const { return stressScale_; }
+
+void GuidePanel::refresh() {
+  const bool running = session_ && session_->state() != io::GuidanceState::finished;
+  start_->setEnabled(hasScenario_ && !running);
+  pause_->setEnabled(running);
+  stop_->setEnabled(running);
+  followRobot_->setEnabled(!running);
+  pause_->setText(session_ && session_->state() == io::GuidanceState::paused ? tr("Resume") : tr("Pause"));
+  if (!hasScenario_) {
+    status_->setText(tr("Plan a path first (Plan step)."));
+  } else if (!session_) {
+    status_->setText(tr("Ready: press Start."));
+  } else if (session_->state() == io::GuidanceState::paused) {
+    status_->setText(tr("Paused: %1").arg(QString::fromStdString(session_->reason())));
+  } else if (running) {
+    status_->setText(tr("Inserting…"));
+  } else {
+    const auto r = session_->result();
+    if (r && r->ok()) {
+      const auto& rep = r->value();
+      const QString why = QString::fromStdString(session_->reason());
+      status_->setText(tr("Ended: <b>%1</b>%2 after %3 commands; tip error mean %4 mm, max %5 mm.")
+                           .arg(QString::fromStdString(rep.status), why.isEmpty() ? QString() : QStringLiteral(" (%1)").arg(why))
+                           .arg(rep.commands)
+                           .arg(rep.meanError * kMm, 0, 'f', 2)
+                           .arg(rep.maxError * kMm, 0, 'f', 2));
+    } else {
+      status_->setText(tr("Failed: %1").arg(r ? QString::fromStdString(r->error()) : QString()));
+    }
+  }
+}
+
+}  // namespace needlesteer::ui
