@@ -17,6 +17,338 @@
     </message>
 </context>
 <context>
+    <name>needlesteer::ui::ArCameraPane</name>
+    <message>
+        <source>Open video…</source>
+        <translation>Ouvrir une vidéo…</translation>
+    </message>
+    <message>
+        <source>Play a video file (the AR view without a connected camera)</source>
+        <translation>Lire un fichier vidéo (la vue RA sans caméra connectée)</translation>
+    </message>
+    <message>
+        <source>The camera&apos;s index (0: the first camera the system knows)</source>
+        <translation>L&apos;indice de la caméra (0 : la première caméra connue du système)</translation>
+    </message>
+    <message>
+        <source>Open camera</source>
+        <translation>Ouvrir la caméra</translation>
+    </message>
+    <message>
+        <source>Show the live video of the camera with this index</source>
+        <translation>Afficher la vidéo en direct de la caméra de cet indice</translation>
+    </message>
+    <message>
+        <source>Calibration…</source>
+        <translation>Étalonnage…</translation>
+    </message>
+    <message>
+        <source>Load the camera&apos;s intrinsic calibration (OpenCV YAML, as calibrate-camera writes)</source>
+        <translation>Charger l&apos;étalonnage intrinsèque de la caméra (YAML OpenCV, tel que l&apos;écrit calibrate-camera)</translation>
+    </message>
+    <message>
+        <source>Play</source>
+        <translation>Lecture</translation>
+    </message>
+    <message>
+        <source>Load a camera calibration</source>
+        <translation>Charger un étalonnage de caméra</translation>
+    </message>
+    <message>
+        <source>Camera calibrations (*.yml *.yaml *.xml);;All files (*)</source>
+        <translation>Étalonnages de caméra (*.yml *.yaml *.xml);;Tous les fichiers (*)</translation>
+    </message>
+    <message>
+        <source>Open a video</source>
+        <translation>Ouvrir une vidéo</translation>
+    </message>
+    <message>
+        <source>Videos (*.avi *.mp4 *.mkv *.mov *.mjpg);;All files (*)</source>
+        <translation>Vidéos (*.avi *.mp4 *.mkv *.mov *.mjpg);;Tous les fichiers (*)</translation>
+    </message>
+    <message>
+        <source>There is no video to step through: open a file or a camera.</source>
+        <translation>Aucune vidéo à parcourir image par image : ouvrez un fichier ou une caméra.</translation>
+    </message>
+    <message>
+        <source>Only a video file can show a chosen frame.</source>
+        <translation>Seul un fichier vidéo peut afficher une image choisie.</translation>
+    </message>
+    <message>
+        <source>The video &apos;%1&apos; gives no frame here.</source>
+        <translation>La vidéo « %1 » ne fournit aucune image à cet endroit.</translation>
+    </message>
+    <message>
+        <source>Camera calibration: %1</source>
+        <translation>Étalonnage de la caméra : %1</translation>
+    </message>
+    <message>
+        <source>Camera pose: the rotation and translation must be finite.</source>
+        <translation>Pose de la caméra : la rotation et la translation doivent être finies.</translation>
+    </message>
+    <message>
+        <source>Camera pose: the calibration does not fit the video&apos;s frame size.</source>
+        <translation>Pose de la caméra : l&apos;étalonnage ne correspond pas à la taille d&apos;image de la vidéo.</translation>
+    </message>
+    <message>
+        <source>Camera pose: load the camera&apos;s calibration first.</source>
+        <translation>Pose de la caméra : chargez d&apos;abord l&apos;étalonnage de la caméra.</translation>
+    </message>
+    <message>
+        <source>No overlay: load the camera&apos;s calibration.</source>
+        <translation>Pas de superposition : chargez l&apos;étalonnage de la caméra.</translation>
+    </message>
+    <message>
+        <source>No overlay: the calibration is for %1 × %2 px, the video is %3 × %4 px.</source>
+        <translation>Pas de superposition : l&apos;étalonnage vaut pour %1 × %2 px, la vidéo fait %3 × %4 px.</translation>
+    </message>
+    <message>
+        <source>No overlay: set the camera&apos;s pose or estimate it from markers.</source>
+        <translation>Pas de superposition : définissez la pose de la caméra ou estimez-la à partir des marqueurs.</translation>
+    </message>
+    <message>
+        <source>%1 × %2 px</source>
+        <translation>%1 × %2 px</translation>
+    </message>
+    <message>
+        <source>%1 frames/s</source>
+        <translation>%1 images/s</translation>
+    </message>
+    <message>
+        <source>no video</source>
+        <translation>pas de vidéo</translation>
+    </message>
+    <message>
+        <source>calibration</source>
+        <translation>étalonnage</translation>
+    </message>
+    <message>
+        <source>%1 (made at %2 × %3 px, scaled)</source>
+        <translation>%1 (établi à %2 × %3 px, mis à l&apos;échelle)</translation>
+    </message>
+    <message>
+        <source>no calibration</source>
+        <translation>pas d&apos;étalonnage</translation>
+    </message>
+    <message>
+        <source>pose from %1 markers: RMS %2 px (max %3 px)</source>
+        <translation>pose à partir de %1 marqueurs : RMS %2 px (max. %3 px)</translation>
+    </message>
+    <message>
+        <source>pose set</source>
+        <translation>pose définie</translation>
+    </message>
+    <message>
+        <source>no pose</source>
+        <translation>pas de pose</translation>
+    </message>
+    <message>
+        <source>No frame</source>
+        <translation>Pas d&apos;image</translation>
+    </message>
+    <message>
+        <source>Frame %1 of %2 · %3 s</source>
+        <translation>Image %1 sur %2 · %3 s</translation>
+    </message>
+    <message>
+        <source>Frame %1 · %2 s</source>
+        <translation>Image %1 · %2 s</translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>Pause</translation>
+    </message>
+    <message>
+        <source>No video: open a video file or a camera.</source>
+        <translation>Pas de vidéo : ouvrez un fichier vidéo ou une caméra.</translation>
+    </message>
+</context>
+<context>
+    <name>needlesteer::ui::ArCameraView</name>
+    <message>
+        <source>Top</source>
+        <translation>Dessus</translation>
+    </message>
+    <message>
+        <source>Front</source>
+        <translation>Face</translation>
+    </message>
+    <message>
+        <source>Trajectory</source>
+        <translation>Trajectoire</translation>
+    </message>
+    <message>
+        <source>The planned path from the entry to the target</source>
+        <translation>Le trajet planifié, de l&apos;entrée à la cible</translation>
+    </message>
+    <message>
+        <source>Needle</source>
+        <translation>Aiguille</translation>
+    </message>
+    <message>
+        <source>The simulated needle</source>
+        <translation>L&apos;aiguille simulée</translation>
+    </message>
+    <message>
+        <source>Foam outline</source>
+        <translation>Contour de la mousse</translation>
+    </message>
+    <message>
+        <source>The outline of the deformed foam</source>
+        <translation>Le contour de la mousse déformée</translation>
+    </message>
+    <message>
+        <source>Stress</source>
+        <translation>Contrainte</translation>
+    </message>
+    <message>
+        <source>Von Mises stress, blue (low) to red (high)</source>
+        <translation>Contrainte de von Mises, du bleu (faible) au rouge (élevée)</translation>
+    </message>
+    <message>
+        <source>Play/Pause both</source>
+        <translation>Lecture/pause des deux</translation>
+    </message>
+    <message>
+        <source>Play or pause both cameras</source>
+        <translation>Lire ou mettre en pause les deux caméras</translation>
+    </message>
+</context>
+<context>
+    <name>needlesteer::ui::GuidePanel</name>
+    <message>
+        <source>Live insertion along the planned path: the inverse controller drives the simulated foam (and the robot, when it is inserting). Everything is recorded.</source>
+        <translation>Insertion en direct le long du trajet planifié : le contrôleur inverse pilote la mousse simulée (et le robot, lorsqu&apos;il est en insertion). Tout est enregistré.</translation>
+    </message>
+    <message>
+        <source>Start</source>
+        <translation>Démarrer</translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>Pause</translation>
+    </message>
+    <message>
+        <source>Stop</source>
+        <translation>Arrêter</translation>
+    </message>
+    <message>
+        <source>Start a live insertion of the planned path (recorded)</source>
+        <translation>Démarrer une insertion en direct du trajet planifié (enregistrée)</translation>
+    </message>
+    <message>
+        <source>Hold: no new command, the needle stays where it is</source>
+        <translation>Maintien : aucune nouvelle commande, l&apos;aiguille reste où elle est</translation>
+    </message>
+    <message>
+        <source>End the insertion here</source>
+        <translation>Terminer l&apos;insertion ici</translation>
+    </message>
+    <message>
+        <source>Send the commands to the robot while it is inserting</source>
+        <translation>Envoyer les commandes au robot pendant qu&apos;il est en insertion</translation>
+    </message>
+    <message>
+        <source>Cannot create the recordings folder %1</source>
+        <translation>Impossible de créer le dossier des enregistrements %1</translation>
+    </message>
+    <message>
+        <source>The insertion could not start: %1</source>
+        <translation>L&apos;insertion n&apos;a pas pu démarrer : %1</translation>
+    </message>
+    <message>
+        <source>Recording to %1</source>
+        <translation>Enregistrement dans %1</translation>
+    </message>
+    <message>
+        <source>Command %1 · depth &lt;b&gt;%2 mm&lt;/b&gt; · tip error &lt;b&gt;%3 mm&lt;/b&gt; · %4 frames/s</source>
+        <translation>Commande %1 · profondeur &lt;b&gt;%2 mm&lt;/b&gt; · erreur de la pointe &lt;b&gt;%3 mm&lt;/b&gt; · %4 images/s</translation>
+    </message>
+    <message>
+        <source>Resume</source>
+        <translation>Reprendre</translation>
+    </message>
+    <message>
+        <source>Plan a path first (Plan step).</source>
+        <translation>Planifiez d&apos;abord un trajet (étape Planifier).</translation>
+    </message>
+    <message>
+        <source>Ready: press Start.</source>
+        <translation>Prêt : appuyez sur Démarrer.</translation>
+    </message>
+    <message>
+        <source>Paused: %1</source>
+        <translation>En pause : %1</translation>
+    </message>
+    <message>
+        <source>Inserting…</source>
+        <translation>Insertion en cours…</translation>
+    </message>
+    <message>
+        <source>Ended: &lt;b&gt;%1&lt;/b&gt;%2 after %3 commands; tip error mean %4 mm, max %5 mm.</source>
+        <translation>Terminé : &lt;b&gt;%1&lt;/b&gt;%2 après %3 commandes ; erreur de la pointe moyenne %4 mm, max. %5 mm.</translation>
+    </message>
+    <message>
+        <source>Failed: %1</source>
+        <translation>Échec : %1</translation>
+    </message>
+</context>
+<context>
+    <name>needlesteer::ui::GuidePlots</name>
+    <message>
+        <source>Tip error</source>
+        <translation>Erreur de la pointe</translation>
+    </message>
+    <message>
+        <source>depth (mm)</source>
+        <translation>profondeur (mm)</translation>
+    </message>
+    <message>
+        <source>error (mm)</source>
+        <translation>erreur (mm)</translation>
+    </message>
+    <message>
+        <source>Controller rate</source>
+        <translation>Cadence du contrôleur</translation>
+    </message>
+    <message>
+        <source>time (s)</source>
+        <translation>temps (s)</translation>
+    </message>
+    <message>
+        <source>commands / s</source>
+        <translation>commandes / s</translation>
+    </message>
+    <message>
+        <source>Constraint forces</source>
+        <translation>Forces des contraintes (λ)</translation>
+    </message>
+    <message>
+        <source>force (N)</source>
+        <translation>force (N)</translation>
+    </message>
+    <message>
+        <source>tip error</source>
+        <translation>erreur de la pointe</translation>
+    </message>
+    <message>
+        <source>commands/s</source>
+        <translation>commandes/s</translation>
+    </message>
+    <message>
+        <source>controller |λ|</source>
+        <translation>contrôleur |λ|</translation>
+    </message>
+    <message>
+        <source>plant |λ|</source>
+        <translation>système |λ|</translation>
+    </message>
+    <message>
+        <source>tip contact</source>
+        <translation>contact de la pointe</translation>
+    </message>
+</context>
+<context>
     <name>needlesteer::ui::ImportPanel</name>
     <message>
         <source>Open the demo phantom</source>
@@ -174,10 +506,6 @@
         <translation>Vue de l&apos;aiguille</translation>
     </message>
     <message>
-        <source>This step comes with issue #7 (guidance with the robot and tracker; replay of recordings).</source>
-        <translation>Cette étape arrive avec le ticket n° 7 (guidage avec le robot et le localisateur ; relecture des enregistrements).</translation>
-    </message>
-    <message>
         <source>Placement: click in a slice or on the foam in 3D to add a point; drag a point in a slice to move it.</source>
         <translation>Placement : cliquez dans une coupe ou sur la mousse en 3D pour ajouter un point ; faites glisser un point dans une coupe pour le déplacer.</translation>
     </message>
@@ -314,10 +642,6 @@
         <translation>Trajectoire issue du fil</translation>
     </message>
     <message>
-        <source>The dry run cannot be cancelled yet</source>
-        <translation>L&apos;essai à blanc ne peut pas encore être annulé</translation>
-    </message>
-    <message>
         <source>Open a CT image</source>
         <translation>Ouvrir une image de scanner</translation>
     </message>
@@ -388,6 +712,50 @@
     <message>
         <source>The case has changes that are not saved.</source>
         <translation>Le cas comporte des modifications non enregistrées.</translation>
+    </message>
+    <message>
+        <source>&amp;Emergency stop</source>
+        <translation>&amp;Arrêt d&apos;urgence</translation>
+    </message>
+    <message>
+        <source>Stop the robot and the insertion now</source>
+        <translation>Arrêter immédiatement le robot et l&apos;insertion</translation>
+    </message>
+    <message>
+        <source>Safety</source>
+        <translation>Sécurité</translation>
+    </message>
+    <message>
+        <source>EMERGENCY STOP</source>
+        <translation>ARRÊT D&apos;URGENCE</translation>
+    </message>
+    <message>
+        <source>Stop the robot and the insertion now (Esc)</source>
+        <translation>Arrêter immédiatement le robot et l&apos;insertion (Échap)</translation>
+    </message>
+    <message>
+        <source>Cameras (augmented reality)</source>
+        <translation>Caméras (réalité augmentée)</translation>
+    </message>
+    <message>
+        <source>Live plots</source>
+        <translation>Courbes en direct</translation>
+    </message>
+    <message>
+        <source>Inserting: Esc or EMERGENCY STOP stops everything.</source>
+        <translation>Insertion en cours : Échap ou ARRÊT D&apos;URGENCE arrête tout.</translation>
+    </message>
+    <message>
+        <source>The insertion ended (%1); recorded in %2</source>
+        <translation>L&apos;insertion est terminée (%1) ; enregistrée dans %2</translation>
+    </message>
+    <message>
+        <source>Robot fault: %1</source>
+        <translation>Défaut du robot : %1</translation>
+    </message>
+    <message>
+        <source>EMERGENCY STOP: the robot was told to stop and the insertion ended.</source>
+        <translation>ARRÊT D&apos;URGENCE : l&apos;ordre d&apos;arrêt a été envoyé au robot et l&apos;insertion est terminée.</translation>
     </message>
 </context>
 <context>
@@ -577,6 +945,289 @@
     </message>
 </context>
 <context>
+    <name>needlesteer::ui::ReplayPanel</name>
+    <message>
+        <source>Open recording…</source>
+        <translation>Ouvrir un enregistrement…</translation>
+    </message>
+    <message>
+        <source>Open a recorded guidance session (*.nsrec)</source>
+        <translation>Ouvrir une séance de guidage enregistrée (*.nsrec)</translation>
+    </message>
+    <message>
+        <source>No recording open.</source>
+        <translation>Aucun enregistrement ouvert.</translation>
+    </message>
+    <message>
+        <source>Recording time (ms); drag to seek</source>
+        <translation>Temps de l&apos;enregistrement (ms) ; faites glisser pour vous y déplacer</translation>
+    </message>
+    <message>
+        <source>◀ Step</source>
+        <translation>◀ Précédent</translation>
+    </message>
+    <message>
+        <source>Back to the previous time at which something was recorded</source>
+        <translation>Revenir à l&apos;instant précédent où quelque chose a été enregistré</translation>
+    </message>
+    <message>
+        <source>Play</source>
+        <translation>Lecture</translation>
+    </message>
+    <message>
+        <source>Play or pause the recording (Space)</source>
+        <translation>Lire ou mettre en pause l&apos;enregistrement (Espace)</translation>
+    </message>
+    <message>
+        <source>Step ▶</source>
+        <translation>Suivant ▶</translation>
+    </message>
+    <message>
+        <source>On to the next time at which something was recorded</source>
+        <translation>Passer à l&apos;instant suivant où quelque chose a été enregistré</translation>
+    </message>
+    <message>
+        <source>%1×</source>
+        <translation>%1×</translation>
+    </message>
+    <message>
+        <source>Playback speed</source>
+        <translation>Vitesse de lecture</translation>
+    </message>
+    <message>
+        <source>re-simulated</source>
+        <translation>resimulé</translation>
+    </message>
+    <message>
+        <source>now</source>
+        <translation>maintenant</translation>
+    </message>
+    <message>
+        <source>recorded</source>
+        <translation>enregistré</translation>
+    </message>
+    <message>
+        <source>Tip error against depth</source>
+        <translation>Erreur de la pointe en fonction de la profondeur</translation>
+    </message>
+    <message>
+        <source>depth (mm)</source>
+        <translation>profondeur (mm)</translation>
+    </message>
+    <message>
+        <source>error (mm)</source>
+        <translation>erreur (mm)</translation>
+    </message>
+    <message>
+        <source>Export CSV…</source>
+        <translation>Exporter en CSV…</translation>
+    </message>
+    <message>
+        <source>One CSV file per table (lengths in mm, angles in rad, time in s) into a folder</source>
+        <translation>Un fichier CSV par table (longueurs en mm, angles en rad, temps en s) dans un dossier</translation>
+    </message>
+    <message>
+        <source>Re-simulate with other controller parameters</source>
+        <translation>Resimuler avec d&apos;autres paramètres du contrôleur</translation>
+    </message>
+    <message>
+        <source> Pa</source>
+        <translation> Pa</translation>
+    </message>
+    <message>
+        <source>The controller&apos;s tissue Young&apos;s modulus E</source>
+        <translation>Le module de Young E du tissu dans le contrôleur</translation>
+    </message>
+    <message>
+        <source>The controller&apos;s axial resistance μ_n, in [0, 1]</source>
+        <translation>La résistance axiale μ_n du contrôleur, dans [0, 1]</translation>
+    </message>
+    <message>
+        <source> mm</source>
+        <translation> mm</translation>
+    </message>
+    <message>
+        <source>The controller&apos;s spacing d_n of the sliding constraints</source>
+        <translation>L&apos;espacement d_n des contraintes de glissement du contrôleur</translation>
+    </message>
+    <message>
+        <source>η of eq. 21, in [0, 1]</source>
+        <translation>η de l&apos;éq. 21, dans [0, 1]</translation>
+    </message>
+    <message>
+        <source> mm/s</source>
+        <translation> mm/s</translation>
+    </message>
+    <message>
+        <source>The robot&apos;s velocity limit</source>
+        <translation>La vitesse limite du robot</translation>
+    </message>
+    <message>
+        <source>Upper limit on the commands of the re-simulation</source>
+        <translation>Nombre maximal de commandes de la resimulation</translation>
+    </message>
+    <message>
+        <source>Tissue E</source>
+        <translation>E du tissu</translation>
+    </message>
+    <message>
+        <source>μ_n</source>
+        <translation>μ_n</translation>
+    </message>
+    <message>
+        <source>d_n</source>
+        <translation>d_n</translation>
+    </message>
+    <message>
+        <source>η</source>
+        <translation>η</translation>
+    </message>
+    <message>
+        <source>Max speed</source>
+        <translation>Vitesse max.</translation>
+    </message>
+    <message>
+        <source>Max commands</source>
+        <translation>Commandes max.</translation>
+    </message>
+    <message>
+        <source>Re-simulate…</source>
+        <translation>Resimuler…</translation>
+    </message>
+    <message>
+        <source>Run the recorded scenario again in the background: the controller with these parameters, the plant as recorded</source>
+        <translation>Rejouer le scénario enregistré en arrière-plan : le contrôleur avec ces paramètres, le système tel qu&apos;enregistré</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>Annuler</translation>
+    </message>
+    <message>
+        <source>Re-simulation failed: %1</source>
+        <translation>La resimulation a échoué : %1</translation>
+    </message>
+    <message>
+        <source>Open recording</source>
+        <translation>Ouvrir un enregistrement</translation>
+    </message>
+    <message>
+        <source>NeedleSteer recordings (*.nsrec);;All files (*)</source>
+        <translation>Enregistrements NeedleSteer (*.nsrec);;Tous les fichiers (*)</translation>
+    </message>
+    <message>
+        <source>Cannot open the recording: %1</source>
+        <translation>Impossible d&apos;ouvrir l&apos;enregistrement : %1</translation>
+    </message>
+    <message>
+        <source>Cannot read the recording: %1</source>
+        <translation>Impossible de lire l&apos;enregistrement : %1</translation>
+    </message>
+    <message>
+        <source>%1 mm</source>
+        <translation>%1 mm</translation>
+    </message>
+    <message>
+        <source>none</source>
+        <translation>aucune</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;%1&lt;/b&gt;, started %2</source>
+        <translation>&lt;b&gt;%1&lt;/b&gt;, démarré le %2</translation>
+    </message>
+    <message>
+        <source>Duration &lt;b&gt;%1 s&lt;/b&gt;; &lt;b&gt;%2&lt;/b&gt; commands, &lt;b&gt;%3&lt;/b&gt; frames, %4 controller states, %5 simulation states</source>
+        <translation>Durée &lt;b&gt;%1 s&lt;/b&gt; ; &lt;b&gt;%2&lt;/b&gt; commandes, &lt;b&gt;%3&lt;/b&gt; images, %4 états du contrôleur, %5 états de la simulation</translation>
+    </message>
+    <message>
+        <source>Final tip error &lt;b&gt;%1&lt;/b&gt; at depth %2; status &lt;b&gt;%3&lt;/b&gt;; %4 samples dropped</source>
+        <translation>Erreur finale de la pointe &lt;b&gt;%1&lt;/b&gt; à la profondeur %2 ; statut &lt;b&gt;%3&lt;/b&gt; ; %4 échantillons perdus</translation>
+    </message>
+    <message>
+        <source>&lt;span style=&apos;color:#a60&apos;&gt;No scenario to re-simulate: %1&lt;/span&gt;</source>
+        <translation>&lt;span style=&apos;color:#a60&apos;&gt;Aucun scénario à resimuler : %1&lt;/span&gt;</translation>
+    </message>
+    <message>
+        <source>%1 s / %2 s</source>
+        <translation>%1 s / %2 s</translation>
+    </message>
+    <message>
+        <source>Command %1: tip error &lt;b&gt;%2 mm&lt;/b&gt;, depth &lt;b&gt;%3 mm&lt;/b&gt;, %4</source>
+        <translation>Commande %1 : erreur de la pointe &lt;b&gt;%2 mm&lt;/b&gt;, profondeur &lt;b&gt;%3 mm&lt;/b&gt;, %4</translation>
+    </message>
+    <message>
+        <source>No controller state yet.</source>
+        <translation>Pas encore d&apos;état du contrôleur.</translation>
+    </message>
+    <message>
+        <source>&lt;span style=&apos;color:#a60&apos;&gt;The simulation state has %1 tissue nodes, the scenario&apos;s plant mesh %2: not shown&lt;/span&gt;</source>
+        <translation>&lt;span style=&apos;color:#a60&apos;&gt;L&apos;état de la simulation a %1 nœuds de tissu, le maillage du système du scénario %2 : non affiché&lt;/span&gt;</translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>Pause</translation>
+    </message>
+    <message>
+        <source>The recording holds no scenario that can be simulated: %1</source>
+        <translation>L&apos;enregistrement ne contient aucun scénario simulable : %1</translation>
+    </message>
+    <message>
+        <source>Cannot seek: %1</source>
+        <translation>Impossible de se déplacer dans l&apos;enregistrement : %1</translation>
+    </message>
+    <message>
+        <source>Cannot step: %1</source>
+        <translation>Pas à pas impossible : %1</translation>
+    </message>
+    <message>
+        <source>Export the recording as CSV into</source>
+        <translation>Exporter l&apos;enregistrement en CSV dans</translation>
+    </message>
+    <message>
+        <source>CSV export failed: %1</source>
+        <translation>L&apos;export CSV a échoué : %1</translation>
+    </message>
+    <message>
+        <source>%1 CSV files written to %2: %3</source>
+        <translation>%1 fichiers CSV écrits dans %2 : %3</translation>
+    </message>
+    <message>
+        <source>Cannot re-simulate: %1</source>
+        <translation>Impossible de resimuler : %1</translation>
+    </message>
+    <message>
+        <source>no recording open</source>
+        <translation>aucun enregistrement ouvert</translation>
+    </message>
+    <message>
+        <source>Cannot re-simulate: a re-simulation is already running</source>
+        <translation>Impossible de resimuler : une resimulation est déjà en cours</translation>
+    </message>
+    <message>
+        <source>Re-simulating…</source>
+        <translation>Resimulation…</translation>
+    </message>
+    <message>
+        <source>Re-simulation</source>
+        <translation>Resimulation</translation>
+    </message>
+    <message>
+        <source>final tip error (mm)</source>
+        <translation>erreur finale de la pointe (mm)</translation>
+    </message>
+    <message>
+        <source>mean tip error, needle in (mm)</source>
+        <translation>erreur moyenne de la pointe, aiguille insérée (mm)</translation>
+    </message>
+    <message>
+        <source>commands</source>
+        <translation>commandes</translation>
+    </message>
+    <message>
+        <source>status</source>
+        <translation>statut</translation>
+    </message>
+</context>
+<context>
     <name>needlesteer::ui::ResliceView</name>
     <message>
         <source>In-plane</source>
@@ -596,10 +1247,437 @@
     </message>
 </context>
 <context>
+    <name>needlesteer::ui::RobotPanel</name>
+    <message>
+        <source>Disconnected</source>
+        <translation>Déconnecté</translation>
+    </message>
+    <message>
+        <source>Connected</source>
+        <translation>Connecté</translation>
+    </message>
+    <message>
+        <source>Ready</source>
+        <translation>Prêt</translation>
+    </message>
+    <message>
+        <source>Inserting</source>
+        <translation>En insertion</translation>
+    </message>
+    <message>
+        <source>Paused</source>
+        <translation>En pause</translation>
+    </message>
+    <message>
+        <source>Stopped</source>
+        <translation>Arrêté</translation>
+    </message>
+    <message>
+        <source>FAULT</source>
+        <translation>EN DÉFAUT</translation>
+    </message>
+    <message>
+        <source>Connect</source>
+        <translation>Connecter</translation>
+    </message>
+    <message>
+        <source>Disconnect</source>
+        <translation>Déconnecter</translation>
+    </message>
+    <message>
+        <source>Initialize</source>
+        <translation>Initialiser</translation>
+    </message>
+    <message>
+        <source>Start insertion</source>
+        <translation>Démarrer l&apos;insertion</translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>Pause</translation>
+    </message>
+    <message>
+        <source>Resume</source>
+        <translation>Reprendre</translation>
+    </message>
+    <message>
+        <source>Stop</source>
+        <translation>Arrêter</translation>
+    </message>
+    <message>
+        <source>EMERGENCY STOP</source>
+        <translation>ARRÊT D&apos;URGENCE</translation>
+    </message>
+    <message>
+        <source>Reset fault</source>
+        <translation>Acquitter le défaut</translation>
+    </message>
+    <message>
+        <source>Robot connection (OpenIGTLink)</source>
+        <translation>Connexion au robot (OpenIGTLink)</translation>
+    </message>
+    <message>
+        <source>Host name or IP address of the robot&apos;s OpenIGTLink server</source>
+        <translation>Nom d&apos;hôte ou adresse IP du serveur OpenIGTLink du robot</translation>
+    </message>
+    <message>
+        <source>Host</source>
+        <translation>Hôte</translation>
+    </message>
+    <message>
+        <source>TCP port of the robot&apos;s OpenIGTLink server (usually 18944)</source>
+        <translation>Port TCP du serveur OpenIGTLink du robot (habituellement 18944)</translation>
+    </message>
+    <message>
+        <source>Port</source>
+        <translation>Port</translation>
+    </message>
+    <message>
+        <source>Device name of the target poses sent to the robot (TRANSFORM, 1 to 20 characters)</source>
+        <translation>Nom de périphérique des poses cibles envoyées au robot (TRANSFORM, 1 à 20 caractères)</translation>
+    </message>
+    <message>
+        <source>Target device</source>
+        <translation>Périphérique cible</translation>
+    </message>
+    <message>
+        <source>Device name of the robot&apos;s current pose (TRANSFORM, 1 to 20 characters)</source>
+        <translation>Nom de périphérique de la pose actuelle du robot (TRANSFORM, 1 à 20 caractères)</translation>
+    </message>
+    <message>
+        <source>Pose device</source>
+        <translation>Périphérique de pose</translation>
+    </message>
+    <message>
+        <source>Device name of the robot&apos;s STATUS messages (1 to 20 characters)</source>
+        <translation>Nom de périphérique des messages STATUS du robot (1 à 20 caractères)</translation>
+    </message>
+    <message>
+        <source>Status device</source>
+        <translation>Périphérique d&apos;état</translation>
+    </message>
+    <message>
+        <source> mm/s</source>
+        <translation> mm/s</translation>
+    </message>
+    <message>
+        <source>No target is sent that would move the robot faster than this</source>
+        <translation>Les cibles envoyées ne déplacent jamais le robot plus vite que cette limite</translation>
+    </message>
+    <message>
+        <source>Speed limit</source>
+        <translation>Vitesse limite</translation>
+    </message>
+    <message>
+        <source>The box in the robot&apos;s frame that every target must lie in; a target outside it is refused</source>
+        <translation>La boîte, dans le repère du robot, où toute cible doit se trouver ; une cible hors de cette boîte est refusée</translation>
+    </message>
+    <message>
+        <source>Workspace min</source>
+        <translation>Espace de travail min.</translation>
+    </message>
+    <message>
+        <source>Workspace max</source>
+        <translation>Espace de travail max.</translation>
+    </message>
+    <message>
+        <source> ms</source>
+        <translation> ms</translation>
+    </message>
+    <message>
+        <source>A robot that may move and sends no pose for this long is stopped and the link faults</source>
+        <translation>Un robot autorisé à bouger qui n&apos;envoie aucune pose pendant cette durée est arrêté et la liaison passe en défaut</translation>
+    </message>
+    <message>
+        <source>Watchdog</source>
+        <translation>Chien de garde</translation>
+    </message>
+    <message>
+        <source>Robot</source>
+        <translation>Robot</translation>
+    </message>
+    <message>
+        <source>Stop the robot at once (CMD EMERGENCY), in every connected state</source>
+        <translation>Arrêter immédiatement le robot (CMD EMERGENCY), dans tout état connecté</translation>
+    </message>
+    <message>
+        <source>Robot events, newest last (the last %1 lines)</source>
+        <translation>Événements du robot, le plus récent en dernier (les %1 dernières lignes)</translation>
+    </message>
+    <message>
+        <source>Tracker</source>
+        <translation>Localisateur</translation>
+    </message>
+    <message>
+        <source>Marker</source>
+        <translation>Marqueur</translation>
+    </message>
+    <message>
+        <source>Residual (mm)</source>
+        <translation>Résidu (mm)</translation>
+    </message>
+    <message>
+        <source>Tracker: none</source>
+        <translation>Localisateur : aucun</translation>
+    </message>
+    <message>
+        <source>Pose: none received</source>
+        <translation>Pose : aucune reçue</translation>
+    </message>
+    <message>
+        <source>Last STATUS: none received</source>
+        <translation>Dernier STATUS : aucun reçu</translation>
+    </message>
+    <message>
+        <source>Targets sent: 0 (clamped to the speed limit: 0)</source>
+        <translation>Cibles envoyées : 0 (bornées à la vitesse limite : 0)</translation>
+    </message>
+    <message>
+        <source>The robot link cannot be replaced during an insertion</source>
+        <translation>La liaison avec le robot ne peut pas être remplacée pendant une insertion</translation>
+    </message>
+    <message>
+        <source>No robot link: connect to a robot first</source>
+        <translation>Pas de liaison avec un robot : connectez-vous d&apos;abord à un robot</translation>
+    </message>
+    <message>
+        <source>Host: enter the robot&apos;s host name or IP address (e.g. 127.0.0.1)</source>
+        <translation>Hôte : saisissez le nom d&apos;hôte ou l&apos;adresse IP du robot (p. ex. 127.0.0.1)</translation>
+    </message>
+    <message>
+        <source>Host: &apos;%1&apos; is not a host name or IP address (it contains a space)</source>
+        <translation>Hôte : « %1 » n&apos;est ni un nom d&apos;hôte ni une adresse IP (il contient un espace)</translation>
+    </message>
+    <message>
+        <source>%1: enter a device name (1 to 20 characters)</source>
+        <translation>%1 : saisissez un nom de périphérique (1 à 20 caractères)</translation>
+    </message>
+    <message>
+        <source>%1: &apos;%2&apos; has %3 characters; OpenIGTLink device names have at most 20</source>
+        <translation>%1 : « %2 » compte %3 caractères ; les noms de périphérique OpenIGTLink en ont au plus 20</translation>
+    </message>
+    <message>
+        <source>%1: &apos;%2&apos; may contain only printable ASCII characters without spaces</source>
+        <translation>%1 : « %2 » ne peut contenir que des caractères ASCII imprimables, sans espace</translation>
+    </message>
+    <message>
+        <source>Workspace: the %1 minimum (%2 mm) must be less than its maximum (%3 mm)</source>
+        <translation>Espace de travail : le minimum en %1 (%2 mm) doit être inférieur au maximum (%3 mm)</translation>
+    </message>
+    <message>
+        <source>The application set the robot link: these settings do not apply to it</source>
+        <translation>La liaison avec le robot a été définie par l&apos;application : ces réglages ne s&apos;y appliquent pas</translation>
+    </message>
+    <message>
+        <source>Disconnect to change the settings</source>
+        <translation>Déconnectez pour modifier les réglages</translation>
+    </message>
+    <message>
+        <source>Not available while the robot is %1</source>
+        <translation>Indisponible tant que le robot est %1</translation>
+    </message>
+    <message>
+        <source>Connecting …</source>
+        <translation>Connexion en cours…</translation>
+    </message>
+    <message>
+        <source>Robot: %1</source>
+        <translation>Robot : %1</translation>
+    </message>
+    <message>
+        <source>Connect refused: the robot is %1</source>
+        <translation>Connexion refusée : le robot est %1</translation>
+    </message>
+    <message>
+        <source>Connect refused: %1</source>
+        <translation>Connexion refusée : %1</translation>
+    </message>
+    <message>
+        <source>Connect refused: an insertion is using the robot link</source>
+        <translation>Connexion refusée : une insertion utilise la liaison avec le robot</translation>
+    </message>
+    <message>
+        <source>Cannot create the robot link: %1</source>
+        <translation>Impossible de créer la liaison avec le robot : %1</translation>
+    </message>
+    <message>
+        <source>Connecting to %1:%2 …</source>
+        <translation>Connexion à %1:%2 …</translation>
+    </message>
+    <message>
+        <source>%1: no robot link</source>
+        <translation>« %1 » : pas de liaison avec le robot</translation>
+    </message>
+    <message>
+        <source>%1 refused: %2</source>
+        <translation>« %1 » refusé : %2</translation>
+    </message>
+    <message>
+        <source>%1 requested</source>
+        <translation>« %1 » demandé</translation>
+    </message>
+    <message>
+        <source>Emergency stop: no robot link, nothing to stop</source>
+        <translation>Arrêt d&apos;urgence : pas de liaison avec le robot, rien à arrêter</translation>
+    </message>
+    <message>
+        <source>EMERGENCY STOP refused: %1</source>
+        <translation>ARRÊT D&apos;URGENCE refusé : %1</translation>
+    </message>
+    <message>
+        <source>EMERGENCY STOP requested</source>
+        <translation>ARRÊT D&apos;URGENCE demandé</translation>
+    </message>
+    <message>
+        <source>EMERGENCY STOP while %1: %2</source>
+        <translation>ARRÊT D&apos;URGENCE alors que le robot est %1 : %2</translation>
+    </message>
+    <message>
+        <source>requested</source>
+        <translation>demandé</translation>
+    </message>
+    <message>
+        <source>refused: %1</source>
+        <translation>refusé : %1</translation>
+    </message>
+    <message>
+        <source>Stop requested instead</source>
+        <translation>Arrêt demandé à la place</translation>
+    </message>
+    <message>
+        <source>Stop refused too: %1</source>
+        <translation>Arrêt refusé lui aussi : %1</translation>
+    </message>
+    <message>
+        <source>Emergency stop: the robot is %1, nothing to stop</source>
+        <translation>Arrêt d&apos;urgence : le robot est %1, rien à arrêter</translation>
+    </message>
+    <message>
+        <source>no rotation</source>
+        <translation>sans rotation</translation>
+    </message>
+    <message>
+        <source>rotated %1° about (%2, %3, %4)</source>
+        <translation>tourné de %1° autour de (%2, %3, %4)</translation>
+    </message>
+    <message>
+        <source>Pose: x %1, y %2, z %3 mm; %4</source>
+        <translation>Pose : x %1, y %2, z %3 mm ; %4</translation>
+    </message>
+    <message>
+        <source> (detected %1 ms after the last pose)</source>
+        <translation> (détecté %1 ms après la dernière pose)</translation>
+    </message>
+    <message>
+        <source>FAULT: %1%2</source>
+        <translation>DÉFAUT : %1%2</translation>
+    </message>
+    <message>
+        <source>Robot %1%2</source>
+        <translation>Robot %1%2</translation>
+    </message>
+    <message>
+        <source> (last received before the fault)</source>
+        <translation> (dernière reçue avant le défaut)</translation>
+    </message>
+    <message>
+        <source>Last STATUS: %1 (code %2%3)</source>
+        <translation>Dernier STATUS : %1 (code %2%3)</translation>
+    </message>
+    <message>
+        <source>no name</source>
+        <translation>sans nom</translation>
+    </message>
+    <message>
+        <source>Acknowledged: %1</source>
+        <translation>Accusé de réception : %1</translation>
+    </message>
+    <message>
+        <source>Message rejected: %1</source>
+        <translation>Message rejeté : %1</translation>
+    </message>
+    <message>
+        <source>Targets sent: %1 (clamped to the speed limit: %2)</source>
+        <translation>Cibles envoyées : %1 (bornées à la vitesse limite : %2)</translation>
+    </message>
+    <message>
+        <source>newest %1 ms old</source>
+        <translation>la plus récente date de %1 ms</translation>
+    </message>
+    <message>
+        <source>no data yet</source>
+        <translation>pas encore de données</translation>
+    </message>
+    <message>
+        <source>Tracker: %1; %2, %3; %4 messages, %5 rejected</source>
+        <translation>Localisateur : %1 ; %2, %3 ; %4 messages, %5 rejetés</translation>
+    </message>
+    <message>
+        <source>connected</source>
+        <translation>connecté</translation>
+    </message>
+    <message>
+        <source>not connected</source>
+        <translation>non connecté</translation>
+    </message>
+    <message>
+        <source>STALE</source>
+        <translation>PÉRIMÉ</translation>
+    </message>
+    <message>
+        <source>fresh</source>
+        <translation>à jour</translation>
+    </message>
+    <message>
+        <source>; last error: %1</source>
+        <translation> ; dernière erreur : %1</translation>
+    </message>
+    <message>
+        <source>Marker %1</source>
+        <translation>Marqueur %1</translation>
+    </message>
+    <message>
+        <source>Hand–eye calibration: none</source>
+        <translation>Étalonnage main–œil : aucun</translation>
+    </message>
+    <message>
+        <source>Hand–eye calibration: RMS %1 mm, largest %2 mm (%3)</source>
+        <translation>Étalonnage main–œil : RMS %1 mm, max. %2 mm (%3)</translation>
+    </message>
+    <message>
+        <source>Use the simulated robot</source>
+        <translation>Utiliser le robot simulé</translation>
+    </message>
+    <message>
+        <source>No robot here: the bundled simulated robot (OpenIGTLink on 127.0.0.1), coupled to a simulation of the paper&apos;s foam, at the needle&apos;s start pose</source>
+        <translation>Pas de robot ici : le robot simulé fourni (OpenIGTLink sur 127.0.0.1), couplé à une simulation de la mousse de l&apos;article, à la pose de départ de l&apos;aiguille</translation>
+    </message>
+    <message>
+        <source>The simulated robot can replace a disconnected link only (the robot is %1)</source>
+        <translation>Le robot simulé ne peut remplacer qu&apos;une liaison déconnectée (le robot est %1)</translation>
+    </message>
+    <message>
+        <source>Simulated robot refused: %1</source>
+        <translation>Robot simulé refusé : %1</translation>
+    </message>
+    <message>
+        <source>Cannot start the simulated robot: %1</source>
+        <translation>Impossible de démarrer le robot simulé : %1</translation>
+    </message>
+    <message>
+        <source>Simulated robot on 127.0.0.1: connect, initialise and start it as a real one</source>
+        <translation>Robot simulé sur 127.0.0.1 : connectez-le, initialisez-le et démarrez-le comme un vrai robot</translation>
+    </message>
+</context>
+<context>
     <name>needlesteer::ui::SceneView</name>
     <message>
         <source>min dihedral (°)</source>
         <translation>dièdre min. (°)</translation>
+    </message>
+    <message>
+        <source>von Mises (kPa)</source>
+        <translation>von Mises (kPa)</translation>
     </message>
 </context>
 <context>
@@ -806,10 +1884,6 @@
         <translation>Nécessite un maillage du tissu : maillez d&apos;abord la segmentation (étape 3).</translation>
     </message>
     <message>
-        <source>Not available yet: guidance and replay come with issue #7.</source>
-        <translation>Pas encore disponible : le guidage et la relecture arrivent avec le ticket n° 7.</translation>
-    </message>
-    <message>
         <source>Next: import a CT (File → Open image or folder), or File → Open demo case.</source>
         <translation>Ensuite : importez un scanner (Fichier → Ouvrir une image ou un dossier), ou Fichier → Ouvrir le cas de démonstration.</translation>
     </message>
@@ -828,6 +1902,10 @@
     <message>
         <source>Plan ready: check its clearance, run a dry run, and save the case.</source>
         <translation>Plan prêt : vérifiez sa marge, lancez un essai à blanc et enregistrez le cas.</translation>
+    </message>
+    <message>
+        <source>Needs a planned path: plan the trajectory first (step 4).</source>
+        <translation>Nécessite un trajet planifié : planifiez d&apos;abord la trajectoire (étape 4).</translation>
     </message>
 </context>
 <context>

@@ -12,4 +12,8 @@ if(NOT NEEDLESTEER_ENGINE_ONLY)
     target_link_libraries(needlesteer_io_bench PRIVATE needlesteer_io benchmark::benchmark
       benchmark::benchmark_main needlesteer_warnings)
   endif()
+  # The GUI's live view: its own main (a QApplication); run it under xvfb-run.
+  add_executable(needlesteer_ui_bench ${CMAKE_CURRENT_SOURCE_DIR}/ui_live_view_bench.cpp)
+  target_link_libraries(needlesteer_ui_bench PRIVATE needlesteer_ui benchmark::benchmark needlesteer_warnings)
+  vtk_module_autoinit(TARGETS needlesteer_ui_bench MODULES ${VTK_LIBRARIES})
 endif()

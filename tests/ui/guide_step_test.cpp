@@ -4,6 +4,7 @@
 // recording read back by the recording reader.
 #include <QApplication>
 #include <QDir>
+#include <QFileInfo>
 #include <QLabel>
 #include <QPushButton>
 #include <QStatusBar>
@@ -17,7 +18,10 @@
 
 #include "needlesteer/io/recording_reader.hpp"
 #include "needlesteer/io/robot_simulated_link.hpp"
+#include "needlesteer/ui/ar_camera_pane.hpp"
+#include "needlesteer/ui/ar_view.hpp"
 #include "needlesteer/ui/guide_panel.hpp"
+#include "needlesteer/ui/replay_panel.hpp"
 #include "needlesteer/ui/guide_plots.hpp"
 #include "needlesteer/ui/main_window.hpp"
 #include "needlesteer/ui/robot_panel.hpp"
@@ -36,6 +40,17 @@ int stressPixels(const QImage& img) {
     for (int x = 0; x < img.width(); ++x) {
       const QColor c = img.pixelColor(x, y);
       if (c.hsvSaturation() > 140 && c.value() > 120) ++n;
+    }
+  return n;
+}
+
+// Pixels of the AR path's colour (io::OverlayStyle::trajectory, BGR 0, 200, 255).
+int pathPixels(const QImage& img) {
+  int n = 0;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) {
+      const QColor c = img.pixelColor(x, y);
+      if (c.red() > 225 && c.green() > 170 && c.green() < 230 && c.blue() < 40) ++n;
     }
   return n;
 }
@@ -73,14 +88,31 @@ class GuideStepTest : public QObject {
     QVERIFY(w.goToStep(Step::Guide));
     QVERIFY(w.emergencyStopButton()->isVisible());
 
-    // The simulated robot starts where the plant's needle base is, in the plant's frame.
-    io::RobotSimOptions sim;
-    sim.home = engine::sceneDescription(engine::paperScenario().plant).needleBase;
-    auto robot = io::SimulatedRobotLink::create(sim);
-    QVERIFY2(robot, robot ? "" : robot.error().c_str());
-    io::SimulatedRobotLink* simulated = robot->get();
-    w.robotPanel()->setLink(std::move(robot).value());
+    // The robot panel's simulated robot: a real OpenIGTLink server on 127.0.0.1, at the needle base.
+    QVERIFY(w.robotPanel()->useSimulatedRobot());
+    auto* simulated = dynamic_cast<io::SimulatedRobotLink*>(w.robotPanel()->link());
+    QVERIFY(simulated != nullptr);
     QVERIFY(startRobot(w.robotPanel()));
+    // The top camera: a real video file (Debian's opencv-doc), calibrated, looking down on the foam.
+    const QString video = QStringLiteral("/usr/share/doc/opencv-doc/examples/data/vtest.avi");
+    const bool withVideo = QFileInfo::exists(video);
+    if (withVideo) {
+      ui::ArCameraPane* top = w.arView()->top();
+      QVERIFY(top->openFile(video));
+      io::CameraIntrinsics k;
+      k.width = 768;
+      k.height = 576;
+      k.fx = k.fy = 1500;
+      k.cx = 384;
+      k.cy = 288;
+      top->setIntrinsics(k);
+      io::CameraPose pose;  // the camera 300 mm above (50, 30) mm, looking down (−z)
+      pose.rotation = engine::Vec3(1, -1, -1).asDiagonal();
+      pose.translation = -(pose.rotation * engine::Vec3(0.05, 0.03, 0.3));
+      top->setPose(pose);
+    } else {
+      std::printf("SKIP part: %s is missing (Debian package opencv-doc); the AR overlay is not checked\n", qPrintable(video));
+    }
 
     w.guidePanel()->setRecordingFolder(tmp_.path());
     QVERIFY(w.guidePanel()->startButton()->isEnabled());
@@ -90,12 +122,13 @@ class GuideStepTest : public QObject {
     QVERIFY(w.guidePanel()->stopButton()->isEnabled());
     // The views follow: plots fill, the foam is drawn coloured by stress, the robot receives targets.
     QVERIFY(QTest::qWaitFor([&] { return w.guidePlots()->pointCount() >= 30; }, 60000));
+    QVERIFY(w.sceneView()->liveFramesRendered() > 0);
     // Pause holds: no new plot point, no new target while paused.
     QTest::mouseClick(w.guidePanel()->pauseButton(), Qt::LeftButton);
     QVERIFY2(QTest::qWaitFor([&] { return w.guidePanel()->session()->state() == io::GuidanceState::paused; }, 2000),
              qPrintable(w.guidePanel()->statusLabel()->text()));
     QCOMPARE(w.guidePanel()->pauseButton()->text(), QStringLiteral("Resume"));
-    QTest::qWait(100);
+    QTest::qWait(250);  // the plots take what came before the pause (they are fed at 10 Hz)
     const int before = w.guidePlots()->pointCount();
     const auto targets = simulated->robot().targetsReceived();
     QTest::qWait(300);
@@ -108,6 +141,20 @@ class GuideStepTest : public QObject {
     frame.save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/guide_step_3d.png"));
     w.grab().save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/guide_step.png"));
     QVERIFY2(stressPixels(frame) > 500, qPrintable(QString::number(stressPixels(frame))));
+    // The session holds the robot link: the panel may not replace it now.
+    QVERIFY(!w.robotPanel()->setLink(nullptr));
+    QVERIFY(w.robotPanel()->link() == simulated);
+    if (withVideo) {
+      // The path is drawn over the video where the camera sees it (orange-yellow), and only with its layer.
+      ui::ArCameraPane* top = w.arView()->top();
+      QVERIFY(top->overlayDrawn());
+      const int withPath = pathPixels(top->composedImage());
+      top->setLayerVisible(ui::ArLayer::Trajectory, false);
+      const int withoutPath = pathPixels(top->composedImage());
+      top->setLayerVisible(ui::ArLayer::Trajectory, true);
+      QVERIFY2(withPath > withoutPath + 100, qPrintable(QStringLiteral("%1 / %2").arg(withPath).arg(withoutPath)));
+      top->composedImage().save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/guide_step_ar_top.png"));
+    }
 
     // Esc: the emergency stop, whatever has the focus (here while paused: the session is surely not over).
     QSignalSpy finished(w.guidePanel(), &ui::GuidePanel::finished);
@@ -135,6 +182,17 @@ class GuideStepTest : public QObject {
     bool emergency = false;
     for (const auto& e : samples->events) emergency = emergency || e.kind == "emergency_stop";
     QVERIFY(emergency);
+    QVERIFY(!w.robotPanel()->linkLocked());  // the session is over
+
+    // Replay: the recording in the same views, its last simulated state in 3D.
+    QVERIFY(w.goToStep(Step::Replay));
+    QVERIFY(w.replayPanel()->openRecording(path));
+    w.sceneView()->clearLiveState();
+    QVERIFY(w.replayPanel()->seek(summary->duration));
+    QVERIFY(w.sceneView()->hasLiveState());
+    const QImage replayed = w.sceneView()->grabFrame();
+    w.grab().save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/replay_step.png"));
+    QVERIFY2(stressPixels(replayed) > 500, qPrintable(QString::number(stressPixels(replayed))));
   }
 
   void emergencyButtonWorksWithoutASession() {

@@ -18,6 +18,7 @@ namespace needlesteer::ui {
 namespace {
 constexpr int kPollMs = 15;  // the views take a new frame as soon as there is one (the session publishes ≤ 30/s)
 constexpr double kMm = 1000.0;
+constexpr int kPlotMs = 100;
 }  // namespace
 
 GuidePanel::GuidePanel(GuidePlots* plots, QWidget* parent) : QWidget(parent), plots_(plots) {
@@ -97,6 +98,8 @@ bool GuidePanel::startSession() {
   session_ = std::move(s).value();
   lastRecording_ = path;
   plots_->clear();
+  pendingPlot_.clear();
+  plotClock_.invalidate();
   stressScale_ = 0;
   framesSinceFps_ = 0;
   fps_ = 0;
@@ -130,7 +133,14 @@ void GuidePanel::emergencyStop() {
 
 void GuidePanel::poll() {
   if (!session_) return;
-  plots_->append(session_->takePlotPoints());
+  // The plots at 10 Hz: each update repaints three charts, and the 3D view needs the GUI thread more.
+  auto points = session_->takePlotPoints();
+  pendingPlot_.insert(pendingPlot_.end(), points.begin(), points.end());
+  if (!plotClock_.isValid() || plotClock_.elapsed() >= kPlotMs) {
+    plots_->append(pendingPlot_);
+    pendingPlot_.clear();
+    plotClock_.restart();
+  }
   if (auto f = session_->takeFrame()) {
     // A stress scale that only grows: a colour means the same stress all along the insertion.
     for (double v : f->vonMises) stressScale_ = std::max(stressScale_, v);
@@ -151,7 +161,10 @@ void GuidePanel::poll() {
   }
   if (session_->state() == io::GuidanceState::finished) {
     timer_.stop();
-    plots_->append(session_->takePlotPoints());
+    auto rest = session_->takePlotPoints();
+    pendingPlot_.insert(pendingPlot_.end(), rest.begin(), rest.end());
+    plots_->append(pendingPlot_);
+    pendingPlot_.clear();
     const auto r = session_->result();
     const QString status = r && r->ok() ? QString::fromStdString(r->value().status) : QStringLiteral("error");
     refresh();

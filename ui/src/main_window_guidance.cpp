@@ -99,10 +99,12 @@ void MainWindow::createGuidance() {
   connect(guidePanel_, &GuidePanel::frameReady, this, &MainWindow::showGuidanceFrame);
   connect(guidePanel_, &GuidePanel::failed, this, &MainWindow::showError);
   connect(guidePanel_, &GuidePanel::started, this, [this] {
+    robotPanel_->setLinkLocked(true);  // the session's worker sends to this link until it ends
     clearError();
     statusBar()->showMessage(tr("Inserting: Esc or EMERGENCY STOP stops everything."), 8000);
   });
   connect(guidePanel_, &GuidePanel::finished, this, [this](const QString& status, const QString& recording) {
+    robotPanel_->setLinkLocked(false);
     statusBar()->showMessage(tr("The insertion ended (%1); recorded in %2").arg(status, recording), 12000);
   });
   // The session sends its commands to whatever link the robot panel holds now.

@@ -21,6 +21,7 @@
 
 #include "needlesteer/io/hand_eye_calibration.hpp"
 #include "needlesteer/io/robot_igtl_link.hpp"
+#include "needlesteer/io/robot_simulated_link.hpp"
 #include "needlesteer/io/tracker_receiver.hpp"
 
 namespace needlesteer::ui {
@@ -146,6 +147,12 @@ RobotPanel::RobotPanel(QWidget* parent) : QWidget(parent) {
   settingsMessage_->setStyleSheet(QStringLiteral("color: %1").arg(kRed));
   form->addRow(settingsMessage_);
   layout->addWidget(settings_);
+  simulated_ = new QPushButton(tr("Use the simulated robot"), this);
+  simulated_->setObjectName(QStringLiteral("useSimulatedRobot"));
+  simulated_->setToolTip(tr("No robot here: the bundled simulated robot (OpenIGTLink on 127.0.0.1), coupled to a "
+                            "simulation of the paper's foam, at the needle's start pose"));
+  connect(simulated_, &QPushButton::clicked, this, &RobotPanel::useSimulatedRobot);
+  layout->addWidget(simulated_);
 
   // Commands.
   auto* commands = new QGroupBox(tr("Robot"), this);
@@ -236,7 +243,11 @@ RobotPanel::~RobotPanel() {
   link_.reset();  // before the widgets: its destructor stops a robot that may move
 }
 
-void RobotPanel::setLink(std::unique_ptr<io::RobotLink> link) {
+bool RobotPanel::setLink(std::unique_ptr<io::RobotLink> link) {
+  if (linkLocked_) {
+    log(tr("The robot link cannot be replaced during an insertion"), kRed);
+    return false;
+  }
   link_ = std::move(link);
   connecting_ = false;
   injected_ = link_ != nullptr;
@@ -245,6 +256,35 @@ void RobotPanel::setLink(std::unique_ptr<io::RobotLink> link) {
   lastStatus_.clear();
   setState(link_ ? link_->state() : RobotState::disconnected);
   updateSettings();
+  return true;
+}
+
+void RobotPanel::setLinkLocked(bool locked) {
+  linkLocked_ = locked;
+  updateSettings();
+}
+
+bool RobotPanel::useSimulatedRobot() {
+  if (link_ && link_->state() != RobotState::disconnected) {
+    log(tr("The simulated robot can replace a disconnected link only (the robot is %1)").arg(stateText(link_->state()).toLower()), kRed);
+    return false;
+  }
+  const auto c = config();
+  if (!c) {
+    log(tr("Simulated robot refused: %1").arg(QString::fromStdString(c.error())), kRed);
+    return false;
+  }
+  io::RobotSimOptions sim;
+  sim.plant = engine::paperScenario().plant;  // its frame is the plant's; it starts at the needle base
+  sim.maxSpeed = c->limits.maxSpeed;
+  auto link = io::SimulatedRobotLink::create(sim, *c);
+  if (!link) {
+    log(tr("Cannot start the simulated robot: %1").arg(QString::fromStdString(link.error())), kRed);
+    return false;
+  }
+  if (!setLink(std::move(link).value())) return false;
+  log(tr("Simulated robot on 127.0.0.1: connect, initialise and start it as a real one"));
+  return true;
 }
 
 engine::Status RobotPanel::sendTarget(const engine::Pose& target) {
@@ -316,7 +356,8 @@ void RobotPanel::setConfig(const io::RobotLinkConfig& c) {
 }
 
 void RobotPanel::updateSettings() {
-  settings_->setEnabled(!injected_ && state_ == RobotState::disconnected);
+  settings_->setEnabled(!injected_ && state_ == RobotState::disconnected && !linkLocked_);
+  if (simulated_) simulated_->setEnabled(!linkLocked_ && state_ == RobotState::disconnected);
   if (injected_) {
     settings_->setToolTip(tr("The application set the robot link: these settings do not apply to it"));
     settingsMessage_->clear();
@@ -375,6 +416,10 @@ void RobotPanel::connectRobot() {
     const auto c = config();
     if (!c) {
       log(tr("Connect refused: %1").arg(QString::fromStdString(c.error())), kRed);
+      return;
+    }
+    if (linkLocked_) {
+      log(tr("Connect refused: an insertion is using the robot link"), kRed);
       return;
     }
     // A new link for the settings as they are now (the old one is disconnected: nothing to stop).

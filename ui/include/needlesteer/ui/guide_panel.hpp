@@ -72,6 +72,8 @@ class GuidePanel : public QWidget {
   std::unique_ptr<io::GuidanceSession> session_;
   QTimer timer_;
   QElapsedTimer fpsClock_;
+  QElapsedTimer plotClock_;
+  std::vector<io::GuidancePlotPoint> pendingPlot_;
   int framesSinceFps_ = 0;
   double fps_ = 0;
   double stressScale_ = 0;

@@ -51,7 +51,15 @@ class RobotPanel : public QWidget {
   // Replaces the link (the old one is destroyed: it stops a robot that may move). An injected link is
   // used as it is: Connect requests its connection instead of building one from the settings, which
   // are then disabled. Null: none, the settings are used again on the next Connect.
-  void setLink(std::unique_ptr<io::RobotLink> link);
+  // False (and nothing changes) while the link is locked.
+  bool setLink(std::unique_ptr<io::RobotLink> link);
+  // While locked (a guidance session holds link() and sends to it from its worker thread) the link is
+  // never replaced nor destroyed: Connect and setLink() refuse.
+  void setLinkLocked(bool locked);
+  bool linkLocked() const { return linkLocked_; }
+  // The bundled simulated robot (in-process, on 127.0.0.1, coupled to the paper's plant) as the link;
+  // only in place of a disconnected link. False, with the reason in the log, otherwise.
+  bool useSimulatedRobot();
   // The state as the panel last learned it from the link's events (what its buttons show).
   io::RobotState state() const { return state_; }
   std::optional<engine::Pose> pose() const { return pose_; }
@@ -121,6 +129,8 @@ class RobotPanel : public QWidget {
   io::RobotLinkConfig base_;  // the fields the panel does not show come from here (setConfig)
   QString lastStatus_;        // STATUS is streamed: only a change is logged
   bool connecting_ = false;  // a connect was requested and has not succeeded or failed yet
+  bool linkLocked_ = false;
+  QPushButton* simulated_ = nullptr;
   bool injected_ = false;  // setLink() gave the link: the settings do not apply to it
   io::RobotState state_ = io::RobotState::disconnected;
   std::optional<engine::Pose> pose_;
