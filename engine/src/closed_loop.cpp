@@ -562,13 +562,18 @@ void robotThread(Loop& L, Shared& sh) {
       int index = 0;
       bool done = false;
       if (L.stopRequested()) break;
-      if (L.paused()) continue;  // the robot holds its pose; the next tick's motion is limited from here
       {
         std::lock_guard<std::mutex> lock(sh.mutex);
         if (sh.abort) break;
         target = sh.command;
         index = sh.commandIndex;
         done = sh.controllerDone;
+      }
+      // Paused: the robot holds its pose (the next tick's motion is limited from here); a run whose
+      // commands ended meanwhile ends here, the robot where it is.
+      if (L.paused()) {
+        if (done) break;
+        continue;
       }
       const Pose tried = limitedPose(pose, target, maxMove, maxRotation);
       const double move = (tried.position - pose.position).norm();

@@ -1,7 +1,9 @@
 #include "needlesteer/io/guidance_session.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "needlesteer/io/recording_writer.hpp"
 #include "needlesteer/io/robot_state.hpp"
@@ -28,6 +30,11 @@ engine::Result<std::unique_ptr<GuidanceSession>> GuidanceSession::start(Guidance
   if (engine::Status st = engine::validate(options.scenario); !st) return engine::makeError("guidance: " + st.error());
   if (!(options.frameRate > 0)) return engine::makeError("guidance: the frame rate must be positive");
   if (options.simulationStateEvery < 1) return engine::makeError("guidance: simulation_state_every must be at least 1");
+  if (!(options.startTolerance > 0) || !(options.startAngleTolerance > 0) || !(options.maxLag > 0))
+    return engine::makeError("guidance: the robot's start tolerances and lag limit must be positive");
+  // A robot moves in real time: the commands are paced at the controller's period (the threaded loop of
+  // Fig. 6), never computed faster than the robot can follow.
+  if (options.robot) options.scenario.loop = engine::LoopMode::threaded;
   std::unique_ptr<GuidanceSession> s(new GuidanceSession(std::move(options)));
   s->restMesh_ = engine::sceneDescription(s->options_.scenario.plant).mesh;
   if (!s->options_.recordingPath.empty()) {
@@ -73,7 +80,9 @@ void GuidanceSession::stop() {
 
 void GuidanceSession::emergencyStop() {
   // The robot first: nothing on this path waits for the worker.
-  if (options_.robot) {
+  // Once finished, the session lets go of the link (the robot panel may replace it): its own emergency
+  // stop is the panel's then.
+  if (options_.robot && !finished_) {
     if (engine::Status st = options_.robot->request(RobotAction::emergencyStop); !st)
       event("emergency_stop", "EMERGENCY refused by the robot link: " + st.error());
   }
@@ -131,6 +140,7 @@ void GuidanceSession::onCommand(int k, const engine::CommandReport& r, const eng
   commandTimes_.push_back(now);
   commandTimes_.erase(commandTimes_.begin(),
                       std::find_if(commandTimes_.begin(), commandTimes_.end(), [&](double t) { return t >= now - 1.0; }));
+  commandsPerSecond_ = static_cast<double>(commandTimes_.size());  // read by the plant's thread
   if (recording_) {
     const double t = recording_->now();
     recording_->add(RobotCommandSample{t, k, commanded, r.command});
@@ -146,23 +156,75 @@ void GuidanceSession::onCommand(int k, const engine::CommandReport& r, const eng
     c.depth = r.depth;
     recording_->add(std::move(c));
   }
-  // The robot follows the commands while it is inserting; a robot that stops moving stops the session.
-  if (RobotLink* robot = options_.robot) {
-    const RobotState rs = robot->state();
-    if (rs == RobotState::inserting) {
-      robotWasMoving_ = true;
-      if (engine::Status st = robot->sendTarget(commanded); !st) event("robot", "target refused: " + st.error());
-    } else if (robotWasMoving_ && !robotMayMove(rs)) {
-      const std::string why = "the robot left the insertion (" + std::string(robotStateName(rs)) + ")";
-      setReason(why);
-      event("fault", why);
-      cancel_ = true;
+  // Nothing goes to the robot once the operator paused or stopped, or while tracking is stale.
+  if (cancel_ || pause_) return;
+  if (options_.trackingFresh && !options_.trackingFresh()) {
+    if (!pause_.exchange(true)) {
+      setReason("tracking data stale");
+      event("pause", "tracking data stale");
     }
+    return;
   }
-  if (options_.trackingFresh && !options_.trackingFresh() && !pause_.exchange(true)) {
-    setReason("tracking data stale");
-    event("pause", "tracking data stale");
+  if (options_.robot) followWithRobot(commanded);
+}
+
+void GuidanceSession::refuse(const std::string& why) {
+  setReason(why);
+  event("fault", why);
+  cancel_ = true;
+}
+
+// The robot follows the commands while it is inserting. It must be where the session thinks it is when it
+// starts following (no chord through the tissue to a far first target), and must keep up; a robot that
+// pauses pauses the session; one that leaves the moving states, refuses a target or lags stops it.
+void GuidanceSession::followWithRobot(const engine::Pose& commandedModel) {
+  RobotLink& robot = *options_.robot;
+  const RobotState rs = robot.state();
+  const engine::Pose commanded = toRobot(commandedModel);
+  if (rs == RobotState::paused) {
+    following_ = false;
+    if (!pause_.exchange(true)) {
+      setReason("the robot was paused");
+      event("pause", "the robot was paused");
+    }
+    return;
   }
+  if (rs != RobotState::inserting) {
+    if (robotWasMoving_ && !robotMayMove(rs)) refuse("the robot left the insertion (" + std::string(robotStateName(rs)) + ")");
+    following_ = false;
+    return;
+  }
+  const std::optional<engine::Pose> at = robot.lastPose();
+  if (!at) {
+    refuse("the robot sends no pose: the insertion cannot follow it");
+    return;
+  }
+  const double apart = (at->position - commanded.position).norm();
+  const double turned = at->orientation.angularDistance(commanded.orientation);
+  if (!following_) {
+    if (apart > options_.startTolerance || turned > options_.startAngleTolerance) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "the robot is %.2f mm and %.2f° from the insertion's pose: not following "
+                    "(check the registration, or move the robot to the start)", apart * 1e3, turned * 180 / std::numbers::pi);
+      refuse(buf);
+      return;
+    }
+    following_ = true;
+  } else if (apart > options_.maxLag) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the robot lags %.2f mm behind the commands (limit %.2f mm)", apart * 1e3, options_.maxLag * 1e3);
+    refuse(buf);
+    return;
+  }
+  robotWasMoving_ = true;
+  if (engine::Status st = robot.sendTarget(commanded); !st) refuse("the robot link refused a target: " + st.error());
+}
+
+engine::Pose GuidanceSession::toRobot(const engine::Pose& model) const {
+  engine::Pose p;
+  p.position = options_.robotFromModel * model.position;
+  p.orientation = Eigen::Quaterniond(options_.robotFromModel.linear()) * model.orientation;
+  return p;
 }
 
 void GuidanceSession::onPlant(const engine::ClosedLoopSample& s, const engine::Scene& plant,
@@ -195,7 +257,7 @@ void GuidanceSession::onPlant(const engine::ClosedLoopSample& s, const engine::S
   p.depth = s.depth;
   p.tipError = s.tipError;
   p.inserted = s.inserted;
-  p.commandsPerSecond = static_cast<double>(commandTimes_.size());
+  p.commandsPerSecond = commandsPerSecond_.load();
   p.controllerForce = s.controllerForce;
   p.plantForce = s.plantForce;
   p.contactForce = s.contactForce;
@@ -235,12 +297,13 @@ void GuidanceSession::run() {
   }
   std::string status = r ? r->status : "error";
   std::string message = r ? r->message : r.error();
-  // Anything but a reached target leaves the robot stopped: a stuck controller, a diverged plant, an error.
   if (r && r->finite == false) {
     status = "diverged";
     message = "the simulation diverged (non-finite values)";
   }
-  if (options_.robot && status != "reached" && robotMayMove(options_.robot->state())) {
+  // Every end leaves the robot stopped, a reached target too: the next session starts from a robot that
+  // the operator started again where that session begins.
+  if (options_.robot && robotMayMove(options_.robot->state())) {
     if (engine::Status st = options_.robot->request(RobotAction::stop); !st) event("robot", "STOP refused: " + st.error());
   }
   {

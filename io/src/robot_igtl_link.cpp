@@ -181,6 +181,17 @@ void IgtlRobotLink::run() {
       std::lock_guard lock(inboxMutex_);
       work.swap(inbox_);
     }
+    // A stop in the batch goes first: the targets queued before it are dropped, never sent after it
+    // (each send may wait up to sendTimeout()).
+    const auto isStop = [](const Request& r) {
+      return !r.isTarget && (r.action == RobotAction::emergencyStop || r.action == RobotAction::stop ||
+                             r.action == RobotAction::pause);
+    };
+    const auto lastStop = std::find_if(work.rbegin(), work.rend(), isStop);
+    if (lastStop != work.rend()) {
+      const auto stopAt = lastStop.base() - 1;
+      work.erase(std::remove_if(work.begin(), stopAt, [](const Request& r) { return r.isTarget; }), stopAt);
+    }
     for (const Request& r : work) handle(r);
     // A send that failed above closed the channel: that is a lost link too, whatever the state.
     if (channel_ && !channel_->isOpen()) linkLost(channel_->closeReason());

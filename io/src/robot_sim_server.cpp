@@ -84,8 +84,21 @@ engine::Result<std::unique_ptr<RobotSimServer>> RobotSimServer::start(const Robo
   auto listener = IgtlListener::listen(o.port, true);
   if (!listener) return engine::Error{"robot-sim: " + listener.error()};
   std::unique_ptr<RobotSimServer> server(new RobotSimServer(o, std::move(listener).value(), std::move(plant)));
-  server->thread_ = std::thread([p = server.get()] { p->run(); });
-  if (server->plant_) server->plantThread_ = std::thread([p = server.get()] { p->runPlant(); });
+  // An exception (e.g. out of memory in a plant step) must not end the process that hosts the sim: the
+  // robot faults and stops instead.
+  auto guarded = [p = server.get()](void (RobotSimServer::*body)()) {
+    try {
+      (p->*body)();
+    } catch (const std::exception& e) {
+      std::lock_guard lock(p->mutex_);
+      p->phase_ = "FAULT";
+      p->faultText_ = std::string("simulated robot: ") + e.what();
+      p->target_ = p->pose_;
+      p->statusDue_ = true;
+    }
+  };
+  server->thread_ = std::thread(guarded, &RobotSimServer::run);
+  if (server->plant_) server->plantThread_ = std::thread(guarded, &RobotSimServer::runPlant);
   return server;
 }
 
@@ -291,8 +304,9 @@ void RobotSimServer::handle(std::vector<Client>& clients, Client& client, const 
     bool changed = false;
     {
       std::lock_guard lock(mutex_);
-      if (controller_ == 0) {
-        controller_ = client.id;  // the first to command holds control until it disconnects
+      if (controller_ == 0 && !isStop(s->text)) {
+        // The first to command holds control until it disconnects (stopping takes no control).
+        controller_ = client.id;
         controlled_ = true;
       }
       if (controller_ != client.id && !isStop(s->text)) {

@@ -170,3 +170,53 @@ TEST(GuidanceSession, ARobotFaultStopsTheSession) {
 
 }  // namespace
 }  // namespace needlesteer::io
+
+namespace needlesteer::io {
+namespace {
+
+// A robot that is not where the insertion starts (a wrong registration, a robot left elsewhere) gets no
+// target at all: the session stops, saying how far it is, instead of driving it there through the foam.
+TEST(GuidanceSession, ARobotAwayFromTheStartGetsNoTarget) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(3000);
+  RobotSimOptions sim;
+  sim.home = engine::sceneDescription(o.scenario.plant).needleBase;
+  sim.home.position.y() += 0.010;  // 10 mm aside
+  auto robot = SimulatedRobotLink::create(sim);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  ASSERT_TRUE(test::bringToInserting(link));
+  ASSERT_TRUE(test::waitFor([&] { return link.lastPose().has_value(); }, 2000ms));
+  o.robot = &link;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE((*s)->wait(30s));
+  EXPECT_EQ((*s)->result()->value().status, "cancelled");
+  const std::string why = (*s)->reason();
+  EXPECT_EQ(why.rfind("the robot is 10.0", 0), 0u) << why;  // 10 mm, less the first command's move
+  EXPECT_EQ((*robot)->robot().targetsReceived(), 0u);
+  EXPECT_TRUE(test::reachState(link, RobotState::stopped));  // and it was stopped
+}
+
+// A robot paused from its own panel pauses the session (no command runs ahead of it).
+TEST(GuidanceSession, ARobotPausedFromItsPanelPausesTheSession) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(3000);
+  auto robot = robotAtTheNeedleBase(o.scenario);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  ASSERT_TRUE(test::bringToInserting(link));
+  o.robot = &link;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 5; }, 60s));
+  ASSERT_TRUE(link.request(RobotAction::pause));
+  ASSERT_TRUE(test::waitFor([&] { return (*s)->state() == GuidanceState::paused; }, 5s));
+  EXPECT_EQ((*s)->reason(), "the robot was paused");
+  (*s)->stop();
+  ASSERT_TRUE((*s)->wait(30s));
+  EXPECT_EQ((*s)->result()->value().status, "cancelled");
+}
+
+}  // namespace
+}  // namespace needlesteer::io

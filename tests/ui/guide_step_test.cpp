@@ -175,7 +175,8 @@ class GuideStepTest : public QObject {
     QVERIFY2(reader, reader ? "" : reader.error().c_str());
     auto summary = reader->summary();
     QVERIFY(summary);
-    QVERIFY(summary->commands >= 30);
+    QVERIFY(summary->commands >= 10);
+    QVERIFY(summary->poses >= 30);  // one per plant step, as the plot points
     QCOMPARE(QString::fromStdString(summary->status), QStringLiteral("cancelled"));
     auto samples = reader->samples();
     QVERIFY(samples);

@@ -113,7 +113,9 @@ bool GuidePanel::startSession() {
 
 void GuidePanel::togglePause() {
   if (!session_) return;
-  if (session_->state() == io::GuidanceState::paused) {
+  // What the button said when it was clicked, not the state now: a click on "Pause" just after an
+  // automatic pause (stale tracking) must not resume.
+  if (pause_->text() == tr("Resume")) {
     session_->resume();
   } else {
     session_->pause();

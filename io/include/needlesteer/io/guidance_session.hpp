@@ -21,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "needlesteer/engine/closed_loop.hpp"
 #include "needlesteer/io/robot_link.hpp"
 
@@ -36,7 +38,13 @@ struct GuidanceOptions {
   std::string caseJson = "{}";      // stored in the recording's parameters
   double frameRate = 30;            // at most this many frames a second are published [Hz]
   int simulationStateEvery = 5;     // record the simulation state every this many plant steps (and the last)
-  RobotLink* robot = nullptr;       // not owned; must outlive the session
+  RobotLink* robot = nullptr;       // not owned; must outlive the session (with it: the threaded loop)
+  // The model (case, plant) frame to the robot's frame: the registration (hand–eye calibration). The
+  // simulated robot's frame is the plant's: identity.
+  Eigen::Isometry3d robotFromModel = Eigen::Isometry3d::Identity();
+  double startTolerance = 0.001;         // the robot within this of the first command's pose [m] ...
+  double startAngleTolerance = 0.0175;   // ... and angle [rad] (1°), or the session stops
+  double maxLag = 0.005;                 // the robot more than this behind the command: stop [m]
   // Polled before each command: false pauses the session (stale tracking data).
   std::function<bool()> trackingFresh;
 };
@@ -108,8 +116,15 @@ class GuidanceSession {
   engine::TetMesh restMesh_;
   std::unique_ptr<RecordingWriter> recording_;
   std::atomic<bool> pause_{false}, cancel_{false}, finished_{false};
-  bool robotWasMoving_ = false;  // worker thread only
-  std::vector<double> commandTimes_;  // worker thread: wall times of the last second's commands
+  void followWithRobot(const engine::Pose& commandedModel);
+  void refuse(const std::string& why);
+  engine::Pose toRobot(const engine::Pose& model) const;
+
+  // The simulation thread's (hooks.command; in the threaded loop the plant has its own thread):
+  bool robotWasMoving_ = false;
+  bool following_ = false;            // the robot was checked at the commanded pose and follows since
+  std::vector<double> commandTimes_;  // wall times of the last second's commands
+  std::atomic<double> commandsPerSecond_{0};  // read by the plant's thread
   int plantSteps_ = 0;                // worker thread
   std::chrono::steady_clock::time_point started_, lastFrame_;
 
