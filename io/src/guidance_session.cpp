@@ -131,6 +131,12 @@ bool GuidanceSession::wait(std::chrono::milliseconds timeout) {
   return finished_;
 }
 
+void GuidanceSession::recordVideoFrame(VideoFrameSample frame) {
+  if (!recording_ || finished_) return;
+  frame.time = recording_->now();
+  recording_->add(std::move(frame));
+}
+
 void GuidanceSession::event(const std::string& kind, const std::string& message) {
   if (recording_) recording_->add(EventSample{recording_->now(), kind, message});
 }

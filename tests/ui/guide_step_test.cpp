@@ -110,6 +110,7 @@ class GuideStepTest : public QObject {
       pose.rotation = engine::Vec3(1, -1, -1).asDiagonal();
       pose.translation = -(pose.rotation * engine::Vec3(0.05, 0.03, 0.3));
       top->setPose(pose);
+      top->play();  // its frames are recorded with the session
     } else {
       std::printf("SKIP part: %s is missing (Debian package opencv-doc); the AR overlay is not checked\n", qPrintable(video));
     }
@@ -184,6 +185,11 @@ class GuideStepTest : public QObject {
     for (const auto& e : samples->events) emergency = emergency || e.kind == "emergency_stop";
     QVERIFY(emergency);
     QVERIFY(!w.robotPanel()->linkLocked());  // the session is over
+    if (withVideo) {
+      QVERIFY2(summary->frames >= 2, qPrintable(QString::number(summary->frames)));
+      QCOMPARE(QString::fromStdString(samples->frames.back().videoPath), video);
+      QCOMPARE(QString::fromStdString(samples->frames.back().camera), QStringLiteral("top"));
+    }
 
     // Replay: the recording in the same views, its last simulated state in 3D.
     QVERIFY(w.goToStep(Step::Replay));
@@ -191,6 +197,12 @@ class GuideStepTest : public QObject {
     w.sceneView()->clearLiveState();
     QVERIFY(w.replayPanel()->seek(summary->duration));
     QVERIFY(w.sceneView()->hasLiveState());
+    if (withVideo) {
+      // The camera shows the frame that was on screen at that time.
+      QVERIFY(!w.arView()->top()->isPlaying());
+      QCOMPARE(w.arView()->top()->frameIndex(), samples->frames.back().frameIndex);
+    }
+    QTest::qWait(50);  // the layout settles: the 3D view takes the row
     const QImage replayed = w.sceneView()->grabFrame();
     w.grab().save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/replay_step.png"));
     QVERIFY2(stressPixels(replayed) > 500, qPrintable(QString::number(stressPixels(replayed))));

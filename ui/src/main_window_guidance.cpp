@@ -8,6 +8,7 @@
 #include <QStackedWidget>
 
 #include "needlesteer/io/case_scenario.hpp"
+#include "needlesteer/ui/ar_camera_pane.hpp"
 #include "needlesteer/ui/ar_view.hpp"
 #include "needlesteer/ui/case_document.hpp"
 #include "needlesteer/ui/guide_panel.hpp"
@@ -93,8 +94,13 @@ void MainWindow::createGuidance() {
   layout->addStretch(1);
   scroll->setWidget(page);
   panels_->addWidget(scroll);
-  replayPanel_ = new ReplayPanel(panels_);
-  panels_->addWidget(replayPanel_);
+  auto* replayScroll = new QScrollArea(panels_);  // the panel is taller than a laptop's screen allows
+  replayScroll->setWidgetResizable(true);
+  replayScroll->setFrameShape(QFrame::NoFrame);
+  replayPanel_ = new ReplayPanel(replayScroll);
+  replayPanel_->setMinimumHeight(replayPanel_->sizeHint().height());
+  replayScroll->setWidget(replayPanel_);
+  panels_->addWidget(replayScroll);
 
   connect(guidePanel_, &GuidePanel::frameReady, this, &MainWindow::showGuidanceFrame);
   connect(guidePanel_, &GuidePanel::failed, this, &MainWindow::showError);
@@ -111,6 +117,31 @@ void MainWindow::createGuidance() {
   connect(robotPanel_, &RobotPanel::stateChanged, this, [this] { guidePanel_->setRobotLink(robotPanel_->link()); });
   connect(robotPanel_, &RobotPanel::faulted, this, [this](const QString& why) { showError(tr("Robot fault: %1").arg(why)); });
   connect(replayPanel_, &ReplayPanel::simulationShown, this, &MainWindow::showReplayState);
+  // Live, every camera frame shown is recorded: a file's frame by its index, a camera's pixels.
+  for (auto [pane, name] : {std::pair{arView_->top(), "top"}, std::pair{arView_->front(), "front"}}) {
+    connect(pane, &ArCameraPane::frameShown, this, [this, pane = pane, name = std::string(name)](int index, double) {
+      io::GuidanceSession* s = guidePanel_->session();
+      if (currentStep_ != Step::Guide || !s || s->state() == io::GuidanceState::finished) return;
+      io::VideoFrameSample f;
+      f.camera = name;
+      f.frameIndex = index;
+      if (pane->sourceIsFile()) {
+        f.videoPath = pane->sourcePath().toStdString();
+      } else {
+        f.image = pane->rawFrame();
+      }
+      s->recordVideoFrame(std::move(f));
+    });
+  }
+  // Replayed, a recorded frame of a video file is shown again in its camera's pane.
+  connect(replayPanel_, &ReplayPanel::snapshotChanged, this, [this](const io::RecordingSnapshot& snapshot) {
+    if (!snapshot.frame || snapshot.frame->videoPath.empty()) return;
+    ArCameraPane* pane = snapshot.frame->camera == "front" ? arView_->front() : arView_->top();
+    const QString path = QString::fromStdString(snapshot.frame->videoPath);
+    if (pane->sourcePath() != path && !pane->openFile(path)) return;  // the pane says why
+    pane->pause();
+    if (pane->frameIndex() != snapshot.frame->frameIndex) pane->showFrame(snapshot.frame->frameIndex);
+  });
   connect(replayPanel_, &ReplayPanel::errorShown, this, &MainWindow::showError);
 }
 
@@ -120,6 +151,10 @@ void MainWindow::arrangeViews(Step step) {
   for (int i = 0; i < 6; ++i) viewBoxes_[static_cast<size_t>(i)]->setVisible(!live || i == 3);
   arBox_->setVisible(live);
   plotsBox_->setVisible(step == Step::Guide);
+  // Replay has no live plots (its panel plots the recording): the 3D view takes the whole row.
+  auto* grid = qobject_cast<QGridLayout*>(viewBoxes_[3]->parentWidget()->layout());
+  grid->removeWidget(viewBoxes_[3]);
+  grid->addWidget(viewBoxes_[3], 1, 0, 1, step == Step::Replay ? 3 : 1);
   if (step == Step::Guide) {
     guidePanel_->setRobotLink(robotPanel_->link());
     const io::Case& c = document_->data();

@@ -24,6 +24,7 @@
 #include <Eigen/Geometry>
 
 #include "needlesteer/engine/closed_loop.hpp"
+#include "needlesteer/io/recording_samples.hpp"
 #include "needlesteer/io/robot_link.hpp"
 
 namespace needlesteer::io {
@@ -94,6 +95,10 @@ class GuidanceSession {
   const engine::TetMesh& restMesh() const { return restMesh_; }
   const engine::Scenario& scenario() const { return options_.scenario; }
   const std::string& recordingPath() const { return options_.recordingPath; }
+
+  // Records one camera frame (any thread; nothing once finished or without a recording). The time is
+  // set here, on the recording's clock.
+  void recordVideoFrame(VideoFrameSample frame);
 
   // The latest frame, if there is one newer than the last taken.
   std::optional<GuidanceFrame> takeFrame();

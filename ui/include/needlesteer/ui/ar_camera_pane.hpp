@@ -60,6 +60,9 @@ class ArCameraPane : public QWidget {
   void closeSource();
   bool hasSource() const { return source_ != nullptr; }
   QString sourceName() const;
+  QString sourcePath() const { return sourcePath_; }  // files: the full path; empty for a camera
+  // The frame shown, without the overlay (for the recording).
+  const io::CameraFrame& rawFrame() const { return raw_; }
   bool sourceIsFile() const;
   QSize sourceSize() const;  // as the source reports it [px]; empty without one
   double frameRate() const;  // [frames/s] as the file says; 0 for a camera or when it does not say
