@@ -1668,6 +1668,34 @@
         <source>Simulated robot on 127.0.0.1: connect, initialise and start it as a real one</source>
         <translation>Robot simulé sur 127.0.0.1 : connectez-le, initialisez-le et démarrez-le comme un vrai robot</translation>
     </message>
+    <message>
+        <source>port </source>
+        <translation>port </translation>
+    </message>
+    <message>
+        <source>The tracker&apos;s OpenIGTLink server, on the robot&apos;s host (POINT, TRANSFORM or TDATA)</source>
+        <translation>Le serveur OpenIGTLink du localisateur, sur l&apos;hôte du robot (POINT, TRANSFORM ou TDATA)</translation>
+    </message>
+    <message>
+        <source>Connect tracker</source>
+        <translation>Connecter le localisateur</translation>
+    </message>
+    <message>
+        <source>Stale tracking data pauses the insertion while it lasts</source>
+        <translation>Des données de localisation périmées mettent l&apos;insertion en pause tant qu&apos;elles durent</translation>
+    </message>
+    <message>
+        <source>Cannot start the tracker link: %1</source>
+        <translation>Impossible de démarrer la liaison avec le localisateur : %1</translation>
+    </message>
+    <message>
+        <source>Tracker: connecting to %1:%2</source>
+        <translation>Localisateur : connexion à %1:%2</translation>
+    </message>
+    <message>
+        <source>Reconnect tracker</source>
+        <translation>Reconnecter le localisateur</translation>
+    </message>
 </context>
 <context>
     <name>needlesteer::ui::SceneView</name>

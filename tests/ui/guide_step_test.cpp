@@ -16,7 +16,9 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtCharts/QLineSeries>
 
+#include "needlesteer/io/igtl_channel.hpp"
 #include "needlesteer/io/recording_reader.hpp"
+#include "needlesteer/io/tracker_receiver.hpp"
 #include "needlesteer/io/robot_simulated_link.hpp"
 #include "needlesteer/ui/ar_camera_pane.hpp"
 #include "needlesteer/ui/ar_view.hpp"
@@ -93,6 +95,9 @@ class GuideStepTest : public QObject {
     auto* simulated = dynamic_cast<io::SimulatedRobotLink*>(w.robotPanel()->link());
     QVERIFY(simulated != nullptr);
     QVERIFY(startRobot(w.robotPanel()));
+    // The tracker: a second client of the simulated robot, which streams its plant's markers.
+    QVERIFY(w.robotPanel()->connectTracker(simulated->robot().port()));
+    QVERIFY(QTest::qWaitFor([&] { return !w.robotPanel()->trackerReceiver()->health().stale; }, 5000));
     // The top camera: a real video file (Debian's opencv-doc), calibrated, looking down on the foam.
     const QString video = QStringLiteral("/usr/share/doc/opencv-doc/examples/data/vtest.avi");
     const bool withVideo = QFileInfo::exists(video);
@@ -206,6 +211,26 @@ class GuideStepTest : public QObject {
     const QImage replayed = w.sceneView()->grabFrame();
     w.grab().save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/replay_step.png"));
     QVERIFY2(stressPixels(replayed) > 500, qPrintable(QString::number(stressPixels(replayed))));
+  }
+
+  // A tracker whose data never arrives pauses the insertion before anything moves.
+  void staleTrackingPausesTheInsertion() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.openDemoCase();
+    w.waitForIdle();
+    QVERIFY(w.goToStep(Step::Guide));
+    auto silent = io::IgtlListener::listen(0);  // accepts the connection, never sends
+    QVERIFY(silent);
+    QVERIFY(w.robotPanel()->connectTracker((*silent)->port()));
+    w.guidePanel()->setRecordingFolder(tmp_.path());
+    QVERIFY(w.guidePanel()->startSession());
+    QVERIFY(QTest::qWaitFor([&] { return w.guidePanel()->session()->state() == io::GuidanceState::paused; }, 10000));
+    QCOMPARE(QString::fromStdString(w.guidePanel()->session()->reason()), QStringLiteral("tracking data stale"));
+    QVERIFY(QTest::qWaitFor([&] { return w.guidePanel()->statusLabel()->text().contains(QStringLiteral("stale")); }, 2000));
+    QTest::mouseClick(w.guidePanel()->stopButton(), Qt::LeftButton);
+    QVERIFY(w.guidePanel()->session()->wait(std::chrono::seconds(30)));
   }
 
   void emergencyButtonWorksWithoutASession() {

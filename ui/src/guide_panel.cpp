@@ -77,6 +77,7 @@ void GuidePanel::setScenario(const engine::Scenario& scenario, const QString& ca
 
 bool GuidePanel::startSession() {
   if (!hasScenario_ || (session_ && session_->state() != io::GuidanceState::finished)) return false;
+  emit aboutToStart();
   if (!QDir().mkpath(recordingFolder_)) {
     emit failed(tr("Cannot create the recordings folder %1").arg(recordingFolder_));
     return false;
@@ -90,6 +91,7 @@ bool GuidePanel::startSession() {
   o.recordingPath = path.toStdString();
   o.caseJson = caseJson_;
   o.robot = followRobot_->isChecked() ? robot_ : nullptr;
+  o.trackingFresh = trackingFresh_;
   auto s = io::GuidanceSession::start(std::move(o));
   if (!s) {
     emit failed(tr("The insertion could not start: %1").arg(QString::fromStdString(s.error())));

@@ -8,6 +8,7 @@
 #include <QStackedWidget>
 
 #include "needlesteer/io/case_scenario.hpp"
+#include "needlesteer/io/tracker_receiver.hpp"
 #include "needlesteer/ui/ar_camera_pane.hpp"
 #include "needlesteer/ui/ar_view.hpp"
 #include "needlesteer/ui/case_document.hpp"
@@ -104,6 +105,8 @@ void MainWindow::createGuidance() {
 
   connect(guidePanel_, &GuidePanel::frameReady, this, &MainWindow::showGuidanceFrame);
   connect(guidePanel_, &GuidePanel::failed, this, &MainWindow::showError);
+  // Before each session: the tracker the robot panel holds then, if any (the check keeps it alive).
+  connect(guidePanel_, &GuidePanel::aboutToStart, this, &MainWindow::updateTrackingCheck);
   connect(guidePanel_, &GuidePanel::started, this, [this] {
     robotPanel_->setLinkLocked(true);  // the session's worker sends to this link until it ends
     clearError();
@@ -160,6 +163,15 @@ void MainWindow::arrangeViews(Step step) {
     const io::Case& c = document_->data();
     guidePanel_->setScenario(io::caseScenario(c), QString::fromStdString(c.name));
   }
+}
+
+void MainWindow::updateTrackingCheck() {
+  std::shared_ptr<const io::TrackerReceiver> tracker = robotPanel_->trackerReceiver();
+  if (!tracker) {
+    guidePanel_->setTrackingCheck({});
+    return;
+  }
+  guidePanel_->setTrackingCheck([tracker] { return !tracker->health().stale; });
 }
 
 void MainWindow::showGuidanceFrame(const io::GuidanceFrame& f) {

@@ -198,6 +198,19 @@ RobotPanel::RobotPanel(QWidget* parent) : QWidget(parent) {
   // Tracker and hand–eye calibration.
   auto* tracker = new QGroupBox(tr("Tracker"), this);
   auto* tv = new QVBoxLayout(tracker);
+  auto* trackerRow = new QHBoxLayout();
+  trackerPort_ = new QSpinBox(tracker);
+  trackerPort_->setRange(1, 65535);
+  trackerPort_->setValue(18944);
+  trackerPort_->setPrefix(tr("port "));
+  trackerPort_->setToolTip(tr("The tracker's OpenIGTLink server, on the robot's host (POINT, TRANSFORM or TDATA)"));
+  trackerConnect_ = new QPushButton(tr("Connect tracker"), tracker);
+  trackerConnect_->setObjectName(QStringLiteral("connectTracker"));
+  trackerConnect_->setToolTip(tr("Stale tracking data pauses the insertion while it lasts"));
+  connect(trackerConnect_, &QPushButton::clicked, this, [this] { connectTracker(static_cast<std::uint16_t>(trackerPort_->value())); });
+  trackerRow->addWidget(trackerPort_);
+  trackerRow->addWidget(trackerConnect_, 1);
+  tv->addLayout(trackerRow);
   trackerLabel_ = new QLabel(tracker);
   trackerLabel_->setWordWrap(true);
   tv->addWidget(trackerLabel_);
@@ -580,7 +593,26 @@ void RobotPanel::poll() {
     targetsLabel_->setText(tr("Targets sent: %1 (clamped to the speed limit: %2)").arg(targetsSent_).arg(targetsClamped_));
 }
 
+bool RobotPanel::connectTracker(std::uint16_t port) {
+  io::TrackerConfig c;
+  c.host = host_->text().trimmed().toStdString();
+  c.port = port;
+  auto t = io::TrackerReceiver::start(c);
+  if (!t) {
+    log(tr("Cannot start the tracker link: %1").arg(QString::fromStdString(t.error())), kRed);
+    return false;
+  }
+  ownedTracker_ = std::shared_ptr<const io::TrackerReceiver>(std::move(t).value());
+  tracker_ = ownedTracker_.get();
+  log(tr("Tracker: connecting to %1:%2").arg(QString::fromStdString(c.host)).arg(port));
+  trackerConnect_->setText(tr("Reconnect tracker"));
+  return true;
+}
+
+std::shared_ptr<const io::TrackerReceiver> RobotPanel::trackerReceiver() const { return ownedTracker_; }
+
 void RobotPanel::setTracker(const io::TrackerReceiver* tracker) {
+  if (tracker != ownedTracker_.get()) ownedTracker_.reset();
   tracker_ = tracker;
   if (!tracker_) trackerLabel_->setText(tr("Tracker: none"));
 }

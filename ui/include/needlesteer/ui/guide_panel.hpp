@@ -6,6 +6,7 @@
 #include <QElapsedTimer>
 #include <QTimer>
 #include <QWidget>
+#include <functional>
 #include <memory>
 
 #include "needlesteer/io/guidance_session.hpp"
@@ -29,6 +30,9 @@ class GuidePanel : public QWidget {
   bool hasScenario() const { return hasScenario_; }
   // The robot the commands go to while it inserts (not owned; nullptr: simulation only).
   void setRobotLink(io::RobotLink* link) { robot_ = link; }
+  // A tracking check for the next sessions (polled on the session's worker thread: it must be
+  // thread-safe and own what it reads). False pauses the insertion ("tracking data stale").
+  void setTrackingCheck(std::function<bool()> fresh) { trackingFresh_ = std::move(fresh); }
   // Where recordings go (default: the application's data folder, recordings/).
   void setRecordingFolder(const QString& folder) { recordingFolder_ = folder; }
   QString recordingFolder() const { return recordingFolder_; }
@@ -52,6 +56,8 @@ class GuidePanel : public QWidget {
 
  signals:
   void frameReady(const io::GuidanceFrame& frame);
+  // Just before a session starts (direct connections: the last moment to set its tracking check).
+  void aboutToStart();
   void started();
   // The session ended: its status ("reached", "cancelled", ...) and the recording's path.
   void finished(const QString& status, const QString& recording);
@@ -67,6 +73,7 @@ class GuidePanel : public QWidget {
   QString caseName_;
   std::string caseJson_ = "{}";
   io::RobotLink* robot_ = nullptr;
+  std::function<bool()> trackingFresh_;
   QString recordingFolder_;
   QString lastRecording_;
   std::unique_ptr<io::GuidanceSession> session_;

@@ -110,6 +110,7 @@ class MainWindow : public QMainWindow {
   // The Guide and Replay steps (main_window_guidance.cpp).
   void createGuidance();
   void arrangeViews(Step step);
+  void updateTrackingCheck();
   void showGuidanceFrame(const io::GuidanceFrame& frame);
   void showReplayState(const std::vector<Eigen::Vector3d>& needle, const Eigen::Matrix3Xd& displacements,
                        const engine::Scenario& scenario);

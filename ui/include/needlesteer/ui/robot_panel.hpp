@@ -74,6 +74,10 @@ class RobotPanel : public QWidget {
   // Tracker: the receiver whose health the timer shows (not owned; null: none). It must outlive the
   // panel or be unset first.
   void setTracker(const io::TrackerReceiver* tracker);
+  // A tracker link of the panel's own (OpenIGTLink client to the robot's host), shown in its tracker
+  // group; shared so that a guidance session can poll its staleness from its worker thread.
+  bool connectTracker(std::uint16_t port);
+  std::shared_ptr<const io::TrackerReceiver> trackerReceiver() const;
   void showTrackerHealth(const io::TrackerHealth& health);
   // Hand–eye calibration: one row per marker with its residual; names default to "Marker 1", ...
   void showHandEye(const io::HandEyeResult& result, const QStringList& markerNames = {});
@@ -136,6 +140,9 @@ class RobotPanel : public QWidget {
   std::optional<engine::Pose> pose_;
   std::uint64_t targetsSent_ = 0, targetsClamped_ = 0;
   const io::TrackerReceiver* tracker_ = nullptr;
+  std::shared_ptr<const io::TrackerReceiver> ownedTracker_;
+  QSpinBox* trackerPort_ = nullptr;
+  QPushButton* trackerConnect_ = nullptr;
 
   QGroupBox* settings_ = nullptr;
   QLineEdit* host_ = nullptr;
