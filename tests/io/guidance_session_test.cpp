@@ -220,3 +220,34 @@ TEST(GuidanceSession, ARobotPausedFromItsPanelPausesTheSession) {
 
 }  // namespace
 }  // namespace needlesteer::io
+
+namespace needlesteer::io {
+namespace {
+
+// A failure inside the loop (here the tracking check throwing, as a broken tracker driver might) ends the
+// session with an error, and the robot that was following is stopped.
+TEST(GuidanceSession, AnErrorInsideTheLoopStopsTheRobot) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(3000);
+  auto robot = robotAtTheNeedleBase(o.scenario);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  ASSERT_TRUE(test::bringToInserting(link));
+  o.robot = &link;
+  std::atomic<int> polls{0};
+  o.trackingFresh = [&]() -> bool {
+    if (++polls == 10) throw std::runtime_error("tracker driver failed");
+    return true;
+  };
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE((*s)->wait(60s));
+  ASSERT_TRUE((*s)->result().has_value());
+  EXPECT_FALSE((*s)->result()->ok());
+  EXPECT_NE((*s)->result()->error().find("tracker driver failed"), std::string::npos) << (*s)->result()->error();
+  EXPECT_TRUE(test::reachState(link, RobotState::stopped));
+  EXPECT_EQ((*robot)->robot().phase(), "STOPPED");
+}
+
+}  // namespace
+}  // namespace needlesteer::io
