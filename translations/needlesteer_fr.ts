@@ -757,6 +757,10 @@
         <source>EMERGENCY STOP: the robot was told to stop and the insertion ended.</source>
         <translation>ARRÊT D&apos;URGENCE : l&apos;ordre d&apos;arrêt a été envoyé au robot et l&apos;insertion est terminée.</translation>
     </message>
+    <message>
+        <source>Hand–eye calibration applied: the next insertion sends its poses in the robot&apos;s frame.</source>
+        <translation>Étalonnage main–œil appliqué : la prochaine insertion envoie ses poses dans le repère du robot.</translation>
+    </message>
 </context>
 <context>
     <name>needlesteer::ui::MeshPanel</name>
@@ -1695,6 +1699,62 @@
     <message>
         <source>Reconnect tracker</source>
         <translation>Reconnecter le localisateur</translation>
+    </message>
+    <message>
+        <source>holder markers: x,y,z; x,y,z; … (mm, end-effector frame)</source>
+        <translation>marqueurs du porte-aiguille : x,y,z; x,y,z; … (mm, repère de l&apos;effecteur)</translation>
+    </message>
+    <message>
+        <source>The needle holder&apos;s markers in the end-effector frame (mm), in the order the tracker names them HolderMarker1, HolderMarker2, …</source>
+        <translation>Les marqueurs du porte-aiguille dans le repère de l&apos;effecteur (mm), dans l&apos;ordre où le localisateur les nomme HolderMarker1, HolderMarker2, …</translation>
+    </message>
+    <message>
+        <source>Add pose</source>
+        <translation>Ajouter la pose</translation>
+    </message>
+    <message>
+        <source>Record the robot&apos;s pose and the holder markers the tracker sees now</source>
+        <translation>Enregistrer la pose du robot et les marqueurs du porte-aiguille que le localisateur voit maintenant</translation>
+    </message>
+    <message>
+        <source>Calibrate</source>
+        <translation>Étalonner</translation>
+    </message>
+    <message>
+        <source>Robot to tracker transform by Umeyama&apos;s method, with each marker&apos;s residual</source>
+        <translation>Transformation du robot vers le localisateur par la méthode d&apos;Umeyama, avec le résidu de chaque marqueur</translation>
+    </message>
+    <message>
+        <source>Holder markers: &apos;%1&apos; is not x,y,z in mm</source>
+        <translation>Marqueurs du porte-aiguille : « %1 » n&apos;est pas x,y,z en mm</translation>
+    </message>
+    <message>
+        <source>Holder markers: give at least 3 (x,y,z in mm, separated by &apos;;&apos;)</source>
+        <translation>Marqueurs du porte-aiguille : en donner au moins 3 (x,y,z en mm, séparés par « ; »)</translation>
+    </message>
+    <message>
+        <source>Add pose: the robot sends no pose (connect it first)</source>
+        <translation>Ajouter la pose : le robot n&apos;envoie aucune pose (le connecter d&apos;abord)</translation>
+    </message>
+    <message>
+        <source>Add pose: the tracker&apos;s data are missing or stale</source>
+        <translation>Ajouter la pose : les données du localisateur manquent ou sont périmées</translation>
+    </message>
+    <message>
+        <source>Add pose: the tracker does not see %1</source>
+        <translation>Ajouter la pose : le localisateur ne voit pas %1</translation>
+    </message>
+    <message>
+        <source>%1, pose %2</source>
+        <translation>%1, pose %2</translation>
+    </message>
+    <message>
+        <source>Calibration pose %1 added (%2 markers)</source>
+        <translation>Pose d&apos;étalonnage %1 ajoutée (%2 marqueurs)</translation>
+    </message>
+    <message>
+        <source>Hand–eye calibration failed: %1</source>
+        <translation>Échec de l&apos;étalonnage main–œil : %1</translation>
     </message>
 </context>
 <context>

@@ -8,6 +8,7 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QStatusBar>
+#include <QTableWidget>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QSurfaceFormat>
@@ -98,6 +99,18 @@ class GuideStepTest : public QObject {
     // The tracker: a second client of the simulated robot, which streams its plant's markers.
     QVERIFY(w.robotPanel()->connectTracker(simulated->robot().port()));
     QVERIFY(QTest::qWaitFor([&] { return !w.robotPanel()->trackerReceiver()->health().stale; }, 5000));
+    // Hand–eye calibration from the holder's four markers: the simulated robot's tracker frame is its
+    // own (identity), which Umeyama must find, with residuals at the wire's float32 precision.
+    QVERIFY(QTest::qWaitFor([&] { return w.robotPanel()->trackerReceiver()->marker("HolderMarker4").has_value(); }, 5000));
+    QVERIFY(w.robotPanel()->addCalibrationPose());
+    QVERIFY(w.robotPanel()->calibrateHandEye());
+    const auto& handEye = *w.robotPanel()->handEye();
+    QCOMPARE(handEye.residuals.size(), std::size_t(4));
+    QCOMPARE(w.robotPanel()->handEyeTable()->rowCount(), 4);
+    QVERIFY2(handEye.max < 1e-6, qPrintable(QString::number(handEye.max)));
+    QVERIFY(handEye.robotToImage.translation().norm() < 1e-6);
+    QVERIFY((handEye.robotToImage.linear() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6);
+    QVERIFY((w.guidePanel()->robotFromModel().matrix() - handEye.robotToImage.inverse().matrix()).norm() < 1e-12);
     // The top camera: a real video file (Debian's opencv-doc), calibrated, looking down on the foam.
     const QString video = QStringLiteral("/usr/share/doc/opencv-doc/examples/data/vtest.avi");
     const bool withVideo = QFileInfo::exists(video);

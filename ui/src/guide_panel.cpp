@@ -92,6 +92,7 @@ bool GuidePanel::startSession() {
   o.caseJson = caseJson_;
   o.robot = followRobot_->isChecked() ? robot_ : nullptr;
   o.trackingFresh = trackingFresh_;
+  o.robotFromModel = robotFromModel_;
   auto s = io::GuidanceSession::start(std::move(o));
   if (!s) {
     emit failed(tr("The insertion could not start: %1").arg(QString::fromStdString(s.error())));

@@ -118,6 +118,11 @@ void MainWindow::createGuidance() {
   });
   // The session sends its commands to whatever link the robot panel holds now.
   connect(robotPanel_, &RobotPanel::stateChanged, this, [this] { guidePanel_->setRobotLink(robotPanel_->link()); });
+  // The hand–eye calibration registers the robot: the model's frame is the image (tracker) frame.
+  connect(robotPanel_, &RobotPanel::handEyeCalibrated, this, [this](const Eigen::Isometry3d& robotToImage) {
+    guidePanel_->setRobotFromModel(robotToImage.inverse());
+    statusBar()->showMessage(tr("Hand–eye calibration applied: the next insertion sends its poses in the robot's frame."), 8000);
+  });
   connect(robotPanel_, &RobotPanel::faulted, this, [this](const QString& why) { showError(tr("Robot fault: %1").arg(why)); });
   connect(replayPanel_, &ReplayPanel::simulationShown, this, &MainWindow::showReplayState);
   // Live, every camera frame shown is recorded: a file's frame by its index, a camera's pixels.

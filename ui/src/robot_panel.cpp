@@ -214,6 +214,26 @@ RobotPanel::RobotPanel(QWidget* parent) : QWidget(parent) {
   trackerLabel_ = new QLabel(tracker);
   trackerLabel_->setWordWrap(true);
   tv->addWidget(trackerLabel_);
+  // Hand–eye calibration: the holder's markers, known in the end-effector frame, seen by the tracker at
+  // one or more robot poses.
+  auto* holderRow = new QHBoxLayout();
+  holderMarkers_ = new QLineEdit(tracker);
+  holderMarkers_->setObjectName(QStringLiteral("holderMarkers"));
+  holderMarkers_->setPlaceholderText(tr("holder markers: x,y,z; x,y,z; … (mm, end-effector frame)"));
+  holderMarkers_->setToolTip(tr("The needle holder's markers in the end-effector frame (mm), in the order the "
+                                "tracker names them HolderMarker1, HolderMarker2, …"));
+  holderRow->addWidget(holderMarkers_, 1);
+  tv->addLayout(holderRow);
+  auto* calibrationRow = new QHBoxLayout();
+  addPose_ = new QPushButton(tr("Add pose"), tracker);
+  addPose_->setToolTip(tr("Record the robot's pose and the holder markers the tracker sees now"));
+  computeHandEye_ = new QPushButton(tr("Calibrate"), tracker);
+  computeHandEye_->setToolTip(tr("Robot to tracker transform by Umeyama's method, with each marker's residual"));
+  connect(addPose_, &QPushButton::clicked, this, [this] { addCalibrationPose(); });
+  connect(computeHandEye_, &QPushButton::clicked, this, [this] { calibrateHandEye(); });
+  calibrationRow->addWidget(addPose_);
+  calibrationRow->addWidget(computeHandEye_);
+  tv->addLayout(calibrationRow);
   handEyeLabel_ = new QLabel(tracker);
   handEyeLabel_->setWordWrap(true);
   tv->addWidget(handEyeLabel_);
@@ -289,6 +309,9 @@ bool RobotPanel::useSimulatedRobot() {
   }
   io::RobotSimOptions sim;
   sim.plant = engine::paperScenario().plant;  // its frame is the plant's; it starts at the needle base
+  // Four markers on its needle holder, seen by its tracker (for the hand–eye calibration).
+  if (holderMarkers_->text().trimmed().isEmpty()) holderMarkers_->setText(QStringLiteral("30,0,0; 0,30,0; 0,0,30; -20,-20,10"));
+  if (const auto markers = holderMarkers()) sim.holderMarkers = *markers;
   sim.maxSpeed = c->limits.maxSpeed;
   auto link = io::SimulatedRobotLink::create(sim, *c);
   if (!link) {
@@ -655,6 +678,80 @@ void RobotPanel::showHandEye(const io::HandEyeResult& r, const QStringList& name
                                       .arg(r.worst >= 0 && r.worst < n ? handEyeTable_->item(r.worst, 0)->text() : QString()));
 }
 
-void RobotPanel::clearHandEye() { showHandEye(io::HandEyeResult{}); }
+void RobotPanel::clearHandEye() {
+  calibrationRobot_.clear();
+  calibrationTracker_.clear();
+  calibrationNames_.clear();
+  handEye_.reset();
+  showHandEye(io::HandEyeResult{});
+}
+
+engine::Result<std::vector<engine::Vec3>> RobotPanel::holderMarkers() const {
+  std::vector<engine::Vec3> out;
+  const QStringList points = holderMarkers_->text().split(QLatin1Char(';'), Qt::SkipEmptyParts);
+  for (const QString& p : points) {
+    const QStringList xyz = p.split(QLatin1Char(','));
+    bool ok[3] = {false, false, false};
+    if (xyz.size() == 3) {
+      const engine::Vec3 v(xyz[0].trimmed().toDouble(&ok[0]), xyz[1].trimmed().toDouble(&ok[1]), xyz[2].trimmed().toDouble(&ok[2]));
+      if (ok[0] && ok[1] && ok[2] && v.allFinite()) {
+        out.push_back(v * 1e-3);
+        continue;
+      }
+    }
+    return engine::makeError(tr("Holder markers: '%1' is not x,y,z in mm").arg(p.trimmed()).toStdString());
+  }
+  if (out.size() < 3) return engine::makeError(tr("Holder markers: give at least 3 (x,y,z in mm, separated by ';')").toStdString());
+  return out;
+}
+
+bool RobotPanel::addCalibrationPose() {
+  const auto local = holderMarkers();
+  if (!local) {
+    log(QString::fromStdString(local.error()), kRed);
+    return false;
+  }
+  const std::optional<engine::Pose> pose = link_ ? link_->lastPose() : std::nullopt;
+  if (!pose) {
+    log(tr("Add pose: the robot sends no pose (connect it first)"), kRed);
+    return false;
+  }
+  if (!tracker_ || tracker_->health().stale) {
+    log(tr("Add pose: the tracker's data are missing or stale"), kRed);
+    return false;
+  }
+  const Eigen::Isometry3d robotFromEffector = Eigen::Translation3d(pose->position) * pose->orientation;
+  std::vector<engine::Vec3> inRobot, inTracker;
+  QStringList names;
+  for (std::size_t i = 0; i < local->size(); ++i) {
+    const std::string name = "HolderMarker" + std::to_string(i + 1);
+    const auto seen = tracker_->marker(name);
+    if (!seen) {
+      log(tr("Add pose: the tracker does not see %1").arg(QString::fromStdString(name)), kRed);
+      return false;
+    }
+    inRobot.push_back(robotFromEffector * (*local)[i]);
+    inTracker.push_back(seen->position);
+    names << tr("%1, pose %2").arg(QString::fromStdString(name)).arg(calibrationPoses_ + 1);
+  }
+  calibrationRobot_.insert(calibrationRobot_.end(), inRobot.begin(), inRobot.end());
+  calibrationTracker_.insert(calibrationTracker_.end(), inTracker.begin(), inTracker.end());
+  calibrationNames_ << names;
+  ++calibrationPoses_;
+  log(tr("Calibration pose %1 added (%2 markers)").arg(calibrationPoses_).arg(inRobot.size()));
+  return true;
+}
+
+bool RobotPanel::calibrateHandEye() {
+  const auto r = io::calibrateHandEye(calibrationRobot_, calibrationTracker_);
+  if (!r) {
+    log(tr("Hand–eye calibration failed: %1").arg(QString::fromStdString(r.error())), kRed);
+    return false;
+  }
+  handEye_ = *r;
+  showHandEye(*r, calibrationNames_);
+  emit handEyeCalibrated(r->robotToImage);
+  return true;
+}
 
 }  // namespace needlesteer::ui

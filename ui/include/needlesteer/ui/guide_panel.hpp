@@ -33,6 +33,9 @@ class GuidePanel : public QWidget {
   // A tracking check for the next sessions (polled on the session's worker thread: it must be
   // thread-safe and own what it reads). False pauses the insertion ("tracking data stale").
   void setTrackingCheck(std::function<bool()> fresh) { trackingFresh_ = std::move(fresh); }
+  // The registration for the next sessions: model (image, tracker) frame → robot frame.
+  void setRobotFromModel(const Eigen::Isometry3d& robotFromModel) { robotFromModel_ = robotFromModel; }
+  const Eigen::Isometry3d& robotFromModel() const { return robotFromModel_; }
   // Where recordings go (default: the application's data folder, recordings/).
   void setRecordingFolder(const QString& folder) { recordingFolder_ = folder; }
   QString recordingFolder() const { return recordingFolder_; }
@@ -74,6 +77,7 @@ class GuidePanel : public QWidget {
   std::string caseJson_ = "{}";
   io::RobotLink* robot_ = nullptr;
   std::function<bool()> trackingFresh_;
+  Eigen::Isometry3d robotFromModel_ = Eigen::Isometry3d::Identity();
   QString recordingFolder_;
   QString lastRecording_;
   std::unique_ptr<io::GuidanceSession> session_;

@@ -7,13 +7,16 @@
 // events on the GUI thread (the link never blocks it). A tracker group shows the TrackerReceiver's
 // health and the hand–eye calibration's residual per marker.
 #include <QMetaType>
+#include <QStringList>
 #include <QWidget>
 #include <array>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "needlesteer/engine/result.hpp"
 #include "needlesteer/engine/robot_base_constraint.hpp"
+#include "needlesteer/io/hand_eye_calibration.hpp"
 #include "needlesteer/io/robot_link.hpp"
 #include "needlesteer/io/robot_state.hpp"
 
@@ -27,12 +30,10 @@ class QSpinBox;
 class QTableWidget;
 class QTimer;
 
-// Declared only: tracker_receiver.hpp and recording_samples.hpp both define io::MarkerObservation, so
-// this header, which the main window includes with the recording's, must not pull the tracker's in.
+// Declared only: the panel's users do not need the tracker's header.
 namespace needlesteer::io {
 class TrackerReceiver;
 struct TrackerHealth;
-struct HandEyeResult;
 }  // namespace needlesteer::io
 
 namespace needlesteer::ui {
@@ -81,6 +82,14 @@ class RobotPanel : public QWidget {
   void showTrackerHealth(const io::TrackerHealth& health);
   // Hand–eye calibration: one row per marker with its residual; names default to "Marker 1", ...
   void showHandEye(const io::HandEyeResult& result, const QStringList& markerNames = {});
+  // The calibration procedure: at each robot pose, the holder's markers (end-effector frame, the field
+  // above the buttons) in the robot's frame paired with the tracker's HolderMarker1…N; then Umeyama.
+  engine::Result<std::vector<engine::Vec3>> holderMarkers() const;  // [m]
+  bool addCalibrationPose();
+  bool calibrateHandEye();
+  const std::optional<io::HandEyeResult>& handEye() const { return handEye_; }
+  int calibrationPoses() const { return calibrationPoses_; }
+  QLineEdit* holderMarkersField() const { return holderMarkers_; }
   void clearHandEye();
 
   // Widgets, for the main window's layout and for tests.
@@ -118,6 +127,8 @@ class RobotPanel : public QWidget {
   void stateChanged(needlesteer::io::RobotState state);
   void poseChanged(const needlesteer::engine::Pose& pose);  // the newest pose of each poll
   void faulted(const QString& why);
+  // A new hand–eye calibration: robot coordinates → tracker (image) coordinates.
+  void handEyeCalibrated(const Eigen::Isometry3d& robotToImage);
 
  private:
   void requestAction(io::RobotAction action);
@@ -143,6 +154,12 @@ class RobotPanel : public QWidget {
   std::shared_ptr<const io::TrackerReceiver> ownedTracker_;
   QSpinBox* trackerPort_ = nullptr;
   QPushButton* trackerConnect_ = nullptr;
+  QLineEdit* holderMarkers_ = nullptr;
+  QPushButton *addPose_ = nullptr, *computeHandEye_ = nullptr;
+  std::vector<engine::Vec3> calibrationRobot_, calibrationTracker_;
+  QStringList calibrationNames_;
+  int calibrationPoses_ = 0;
+  std::optional<io::HandEyeResult> handEye_;
 
   QGroupBox* settings_ = nullptr;
   QLineEdit* host_ = nullptr;
