@@ -162,6 +162,30 @@
         <source>No video: open a video file or a camera.</source>
         <translation>Pas de vidéo : ouvrez un fichier vidéo ou une caméra.</translation>
     </message>
+    <message>
+        <source>Pose from markers…</source>
+        <translation>Pose par les marqueurs…</translation>
+    </message>
+    <message>
+        <source>The camera&apos;s pose from markers seen in the image: a text file with one marker per line, x y z (mm, world) u v (px); at least 4</source>
+        <translation>La pose de la caméra à partir de marqueurs vus dans l&apos;image : un fichier texte avec un marqueur par ligne, x y z (mm, monde) u v (px) ; au moins 4</translation>
+    </message>
+    <message>
+        <source>Load marker correspondences</source>
+        <translation>Charger les correspondances des marqueurs</translation>
+    </message>
+    <message>
+        <source>Marker correspondences (*.txt *.csv);;All files (*)</source>
+        <translation>Correspondances des marqueurs (*.txt *.csv);;Tous les fichiers (*)</translation>
+    </message>
+    <message>
+        <source>Marker correspondences: cannot read %1</source>
+        <translation>Correspondances des marqueurs : impossible de lire %1</translation>
+    </message>
+    <message>
+        <source>Marker correspondences: %1, line %2 is not x y z (mm) u v (px)</source>
+        <translation>Correspondances des marqueurs : %1, la ligne %2 n&apos;est pas x y z (mm) u v (px)</translation>
+    </message>
 </context>
 <context>
     <name>needlesteer::ui::ArCameraView</name>

@@ -11,6 +11,7 @@
 #include <QFileInfo>
 #include <QLabel>
 #include <QTest>
+#include <QTextStream>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -430,6 +431,46 @@ class ArViewTest : public QObject {
     QVERIFY(pane.errorText().contains(QStringLiteral("at least 4")));
     QVERIFY(!pane.pose());
     QVERIFY(!pane.overlayDrawn());
+  }
+
+  // The same markers from a text file (mm, px), as the pane's "Pose from markers…" reads it.
+  void poseFromAMarkerFile() {
+    REQUIRE_OPENCV_DATA(kVtest);
+    const Pinhole camera{650.0, 650.0, 383.5, 287.5};
+    const QString yml = writeCalibration(QStringLiteral("ar_view_markerfile_768x576.yml"), 768, 576, camera);
+    ArCameraPane pane(QStringLiteral("Top"));
+    QVERIFY(pane.openFile(kVtest));
+    QVERIFY(pane.loadIntrinsics(yml));
+    const std::vector<Vec3> world = {{-0.04, -0.03, 0.0}, {0.04, -0.03, 0.0}, {0.04, 0.03, 0.0},
+                                     {-0.04, 0.03, 0.0},  {0.0, 0.0, 0.04},   {0.02, -0.01, 0.04}};
+    const CameraPose truth = testPose(8.0, -15.0, Vec3(0.01, -0.02, 0.40));
+    const QString path = QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/ar_view_markers.txt");
+    {
+      QFile f(path);
+      QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Text));
+      QTextStream out(&f);
+      out << "# x y z (mm)  u v (px)\n";
+      out.setRealNumberPrecision(12);
+      for (const Vec3& x : world) {
+        const QPointF p = project(camera, truth.rotation * x + truth.translation);
+        out << x.x() * 1e3 << ", " << x.y() * 1e3 << ", " << x.z() * 1e3 << "; " << p.x() << " " << p.y() << "\n";
+      }
+    }
+    QVERIFY2(pane.loadMarkerCorrespondences(path), qPrintable(pane.errorText()));
+    QVERIFY((pane.pose()->rotation - truth.rotation).norm() < 1e-6);
+    QVERIFY((pane.pose()->translation - truth.translation).norm() < 1e-6);
+    QVERIFY(pane.captionText().contains(QStringLiteral("pose from 6 markers")));
+    // A bad line is named, and no pose is made up.
+    const QString bad = QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/ar_view_markers_bad.txt");
+    {
+      QFile f(bad);
+      QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Text));
+      f.write("1 2 3 4 5\n\n1 2 three 4 5\n");
+    }
+    QVERIFY(!pane.loadMarkerCorrespondences(bad));
+    QVERIFY2(pane.errorText().contains(QStringLiteral("line 3")), qPrintable(pane.errorText()));
+    QVERIFY(!pane.loadMarkerCorrespondences(QStringLiteral("/nonexistent/markers.txt")));
+    QVERIFY(pane.errorText().contains(QStringLiteral("cannot read")));
   }
 
   // Files that are missing or not videos or calibrations: said in the pane, no crash, and it recovers.

@@ -1,11 +1,13 @@
 #include "needlesteer/ui/ar_camera_pane.hpp"
 
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPainter>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSpinBox>
 #include <QTimer>
 #include <QVBoxLayout>
@@ -103,6 +105,10 @@ ArCameraPane::ArCameraPane(const QString& title, QWidget* parent) : QWidget(pare
   loadCalibration_->setToolTip(
       tr("Load the camera's intrinsic calibration (OpenCV YAML, as calibrate-camera writes)"));
   controls->addWidget(loadCalibration_);
+  loadMarkers_ = new QPushButton(tr("Pose from markers…"), this);
+  loadMarkers_->setToolTip(tr("The camera's pose from markers seen in the image: a text file with one marker "
+                              "per line, x y z (mm, world) u v (px); at least 4"));
+  controls->addWidget(loadMarkers_);
   controls->addStretch(1);
   playPause_ = new QPushButton(tr("Play"), this);
   playPause_->setEnabled(false);
@@ -123,8 +129,42 @@ ArCameraPane::ArCameraPane(const QString& title, QWidget* parent) : QWidget(pare
                                      tr("Camera calibrations (*.yml *.yaml *.xml);;All files (*)"));
     if (!path.isEmpty()) loadIntrinsics(path);
   });
+  connect(loadMarkers_, &QPushButton::clicked, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Load marker correspondences"), QString(),
+                                                      tr("Marker correspondences (*.txt *.csv);;All files (*)"));
+    if (!path.isEmpty()) loadMarkerCorrespondences(path);
+  });
   connect(playPause_, &QPushButton::clicked, this, [this] { isPlaying() ? pause() : play(); });
   updateTexts();
+}
+
+bool ArCameraPane::loadMarkerCorrespondences(const QString& path) {
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly | QIODevice::Text)) {
+    setPoseError(tr("Marker correspondences: cannot read %1").arg(path));
+    updateTexts();
+    return false;
+  }
+  std::vector<engine::Vec3> world;
+  std::vector<io::Vec2> pixels;
+  int lineNumber = 0;
+  while (!file.atEnd()) {
+    ++lineNumber;
+    const QString line = QString::fromUtf8(file.readLine()).section(QLatin1Char('#'), 0, 0).trimmed();
+    if (line.isEmpty()) continue;
+    const QStringList v = line.split(QRegularExpression(QStringLiteral("[\\s,;]+")), Qt::SkipEmptyParts);
+    double x[5] = {0, 0, 0, 0, 0};
+    bool ok = v.size() == 5;
+    for (int i = 0; ok && i < 5; ++i) x[i] = v[i].toDouble(&ok);
+    if (!ok || !std::isfinite(x[0] + x[1] + x[2] + x[3] + x[4])) {
+      setPoseError(tr("Marker correspondences: %1, line %2 is not x y z (mm) u v (px)").arg(path).arg(lineNumber));
+      updateTexts();
+      return false;
+    }
+    world.emplace_back(x[0] * 1e-3, x[1] * 1e-3, x[2] * 1e-3);
+    pixels.emplace_back(x[3], x[4]);
+  }
+  return estimatePose(world, pixels);
 }
 
 ArCameraPane::~ArCameraPane() = default;

@@ -94,6 +94,9 @@ class ArCameraPane : public QWidget {
   // [px of the source's frames]. The estimate is redone when the calibration or the frame size changes.
   void setPose(const io::CameraPose& pose);
   bool estimatePose(const std::vector<engine::Vec3>& world, const std::vector<io::Vec2>& pixels);
+  // The same from a text file: one marker a line, "x y z u v" (world mm, image px; spaces, commas or
+  // semicolons between; '#' starts a comment). Errors name the file and the line.
+  bool loadMarkerCorrespondences(const QString& path);
   const std::optional<io::CameraPose>& pose() const { return pose_; }
   const std::optional<io::CameraPoseEstimate>& poseEstimate() const { return estimate_; }
 
@@ -164,6 +167,7 @@ class ArCameraPane : public QWidget {
   QSpinBox* cameraIndex_ = nullptr;
   QPushButton* openCamera_ = nullptr;
   QPushButton* loadCalibration_ = nullptr;
+  QPushButton* loadMarkers_ = nullptr;
   QPushButton* playPause_ = nullptr;
   QLabel* frameLabel_ = nullptr;
 };
