@@ -316,6 +316,18 @@
         <source>Failed: %1</source>
         <translation>Échec : %1</translation>
     </message>
+    <message>
+        <source>Real foam: register on the tracker&apos;s markers (no simulated foam)</source>
+        <translation>Mousse réelle : recaler sur les marqueurs du localisateur (pas de mousse simulée)</translation>
+    </message>
+    <message>
+        <source>The controller&apos;s model follows the foam the tracker sees (markers M0, M1, …) and the robot moves the real needle; without it the foam is simulated</source>
+        <translation>Le modèle du contrôleur suit la mousse que voit le localisateur (marqueurs M0, M1, …) et le robot déplace l&apos;aiguille réelle ; sinon la mousse est simulée</translation>
+    </message>
+    <message>
+        <source>A real foam needs a connected tracker and a robot that is inserting</source>
+        <translation>Une mousse réelle demande un localisateur connecté et un robot en insertion</translation>
+    </message>
 </context>
 <context>
     <name>needlesteer::ui::GuidePlots</name>

@@ -35,8 +35,12 @@ engine::Result<std::unique_ptr<GuidanceSession>> GuidanceSession::start(Guidance
   // A robot moves in real time: the commands are paced at the controller's period (the threaded loop of
   // Fig. 6), never computed faster than the robot can follow.
   if (options.robot) options.scenario.loop = engine::LoopMode::threaded;
+  if (options.externalMarkers && !options.robot)
+    return engine::makeError("guidance: a real foam (external markers) needs a robot to move the needle");
   std::unique_ptr<GuidanceSession> s(new GuidanceSession(std::move(options)));
-  s->restMesh_ = engine::sceneDescription(s->options_.scenario.plant).mesh;
+  // The views' mesh: the plant's, or with a real foam the controller's model (registered on it).
+  const bool real = static_cast<bool>(s->options_.externalMarkers);
+  s->restMesh_ = engine::sceneDescription(real ? s->options_.scenario.controller : s->options_.scenario.plant).mesh;
   if (!s->options_.recordingPath.empty()) {
     RecordingMetadata meta;
     meta.scenarioJson = toScenarioJson(s->options_.scenario);
@@ -226,6 +230,97 @@ void GuidanceSession::followWithRobot(const engine::Pose& commandedModel) {
   if (engine::Status st = robot.sendTarget(commanded); !st) refuse("the robot link refused a target: " + st.error());
 }
 
+// The controller alone, paced at its period, its observations from the real foam's markers (Fig. 6
+// with a real plant): the same commands, recording, robot checks and frames (of the registered model).
+engine::Result<engine::ClosedLoopReport> GuidanceSession::runWithExternalPlant() {
+  const engine::Scenario& sc = options_.scenario;
+  engine::ClosedLoopReport rep;
+  rep.space = options_.space;
+  rep.loop = engine::LoopMode::threaded;
+  const engine::SceneDescription desc = engine::sceneDescription(sc.controller);
+  Eigen::Matrix3Xd rest(3, static_cast<Eigen::Index>(desc.mesh.nodes.size()));
+  for (std::size_t i = 0; i < desc.mesh.nodes.size(); ++i) rest.col(static_cast<Eigen::Index>(i)) = desc.mesh.nodes[i];
+  auto trajectory = engine::Trajectory::embed(sc.trajectory, desc.mesh.tets, rest);
+  if (!trajectory) return engine::makeError("controller trajectory: " + trajectory.error());
+  auto scene = engine::Scene::create(desc);
+  if (!scene) return engine::makeError("controller: " + scene.error());
+  engine::InverseControllerSettings set;
+  set.eta = sc.eta;
+  set.maxSpeed = sc.maxSpeed;
+  set.space = options_.space;
+  const engine::Trajectory view = *trajectory;  // for the frames: the trajectory in the model
+  auto controller = engine::InverseController::create(*scene, std::move(*trajectory), set);
+  if (!controller) return engine::makeError("controller: " + controller.error());
+  const std::size_t markers = scene->observations().modelPoints().size();
+  // The first observations (bounded wait): the model must be registered before the first command.
+  std::optional<std::vector<engine::Vec3>> seen;
+  for (int i = 0; i < 400 && !cancel_; ++i) {
+    seen = options_.externalMarkers();
+    if (seen && seen->size() == markers) break;
+    seen.reset();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!seen) return engine::makeError("no marker observations from the tracker: the insertion cannot start");
+  scene->setObservations(*seen);
+  if (engine::Status st = controller->prime(); !st) return engine::makeError("controller, first step: " + st.error());
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(set.period));
+  auto next = Clock::now();
+  engine::ControllerStatus status = engine::ControllerStatus::progressing;
+  int inserted = 0;
+  for (int k = 0; k < sc.maxCommands && !cancel_; ++k) {
+    while (pause_ && !cancel_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      next = Clock::now();
+    }
+    if (cancel_) break;
+    std::this_thread::sleep_until(next);
+    next += period;
+    seen = options_.externalMarkers();
+    if (!seen || seen->size() != markers) {
+      if (!pause_.exchange(true)) {
+        setReason("tracking data stale");
+        event("pause", "tracking data stale");
+      }
+      --k;
+      continue;
+    }
+    scene->setObservations(*seen);
+    auto r = controller->command();
+    if (!r) return engine::makeError("controller, command " + std::to_string(k) + ": " + r.error());
+    status = r->status;
+    if (status != engine::ControllerStatus::progressing) {
+      rep.message = r->message;
+      break;
+    }
+    onCommand(k, *r, scene->robotPose());
+    engine::ClosedLoopSample s;
+    s.command = k;
+    s.depth = r->depth;
+    s.tipError = r->trajectoryDistance;
+    s.inserted = scene->insertion().punctured();
+    s.command6 = r->command;
+    s.controllerForce = scene->lambda().norm();
+    s.status = r->status;
+    s.plantTip = scene->needle().tipPosition();
+    s.time = seconds(started_, Clock::now());
+    rep.samples.push_back(s);
+    if (s.inserted) {
+      rep.meanError += s.tipError;
+      rep.maxError = std::max(rep.maxError, s.tipError);
+      ++inserted;
+    }
+    rep.finalDepth = s.depth;
+    onPlant(s, *scene, view);  // the registered model stands for the plant in the views
+  }
+  rep.commands = static_cast<int>(rep.samples.size());
+  rep.meanError /= std::max(inserted, 1);
+  rep.status = cancel_ ? "cancelled" : engine::toString(status);
+  if (cancel_) rep.message = "cancelled by the caller";
+  for (int i = 0; i < scene->needle().nodeCount(); ++i) rep.plantShaft.push_back(scene->needle().position(i));
+  for (int j = 0; j < view.size(); ++j) rep.plantTrajectory.push_back(view.vertex(j, scene->tissue().positions()));
+  return rep;
+}
+
 engine::Pose GuidanceSession::toRobot(const engine::Pose& model) const {
   engine::Pose p;
   p.position = options_.robotFromModel * model.position;
@@ -241,7 +336,7 @@ void GuidanceSession::onPlant(const engine::ClosedLoopSample& s, const engine::S
   const auto& beam = plant.needle();
   if (recording_) {
     const double t = recording_->now();
-    recording_->add(RobotPoseSample{t, plant.robotPose(), "plant"});
+    recording_->add(RobotPoseSample{t, plant.robotPose(), options_.externalMarkers ? "model" : "plant"});
     ObservationSample obs;
     obs.time = t;
     const auto& model = plant.observations().modelPoints();
@@ -297,7 +392,7 @@ void GuidanceSession::run() {
   };
   engine::Result<engine::ClosedLoopReport> r = engine::makeError("guidance: not run");
   try {
-    r = engine::runClosedLoop(options_.scenario, options_.space, hooks);
+    r = options_.externalMarkers ? runWithExternalPlant() : engine::runClosedLoop(options_.scenario, options_.space, hooks);
   } catch (const std::exception& e) {
     r = engine::makeError(std::string("guidance: ") + e.what());
   }

@@ -11,6 +11,7 @@
 #include "needlesteer/io/robot_sim_server.hpp"
 #include "needlesteer/io/robot_simulated_link.hpp"
 #include "needlesteer/io/scenario_file.hpp"
+#include "needlesteer/io/tracker_receiver.hpp"
 
 namespace needlesteer::io {
 namespace {
@@ -247,6 +248,72 @@ TEST(GuidanceSession, AnErrorInsideTheLoopStopsTheRobot) {
   EXPECT_NE((*s)->result()->error().find("tracker driver failed"), std::string::npos) << (*s)->result()->error();
   EXPECT_TRUE(test::reachState(link, RobotState::stopped));
   EXPECT_EQ((*robot)->robot().phase(), "STOPPED");
+}
+
+}  // namespace
+}  // namespace needlesteer::io
+
+namespace needlesteer::io {
+namespace {
+
+// The marker name the simulated robot's plant streams (POINT "TissueMarkers": M0 … M24).
+std::string markerName(std::size_t i) {
+  std::string name("M");  // appended: GCC 12 warns falsely (-Wrestrict) on "M" + std::to_string(i)
+  name += std::to_string(i);
+  return name;
+}
+
+// Fig. 11 across the network: no plant simulated by the session. The controller registers on the
+// markers that a tracker reads from the simulated robot's own plant (another simulation, in the robot's
+// process side), and the robot pushes that plant's needle. The plant's tip must follow the paper's curve
+// y = 30 mm + 10 mm (x / 80 mm)² (its foam is held at its markers: the curve barely deforms).
+TEST(GuidanceSession, ARealFoamSeenByTheTrackerIsFollowedThroughTheNetwork) {
+  GuidanceOptions o;
+  o.scenario = engine::paperScenario();
+  o.scenario.maxCommands = 1500;
+  RobotSimOptions sim;
+  sim.plant = o.scenario.plant;  // starts at its needle base; its frame is the model's
+  auto robot = SimulatedRobotLink::create(sim);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  TrackerConfig tc;
+  tc.port = (*robot)->robot().port();
+  auto tracker = TrackerReceiver::start(tc);
+  ASSERT_TRUE(tracker) << tracker.error();
+  std::shared_ptr<const TrackerReceiver> t = std::move(tracker).value();
+  const std::size_t count = engine::sceneDescription(o.scenario.controller).markers.size();
+  o.externalMarkers = [t, count]() -> std::optional<std::vector<engine::Vec3>> {
+    if (t->health().stale) return std::nullopt;
+    std::vector<engine::Vec3> m;
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto seen = t->marker(markerName(i));
+      if (!seen) return std::nullopt;
+      m.push_back(seen->position);
+    }
+    return m;
+  };
+  ASSERT_TRUE(test::bringToInserting(link));
+  o.robot = &link;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  // The tip, seen in the plant, checked against the curve while it goes (about 10 s of real time).
+  double worst = 0, deepest = 0;
+  ASSERT_TRUE(test::waitFor([&] {
+    if (const auto tip = (*robot)->robot().plantTip(); tip && tip->x() > 0.002) {
+      const double x = tip->x() * 1e3, y = tip->y() * 1e3;
+      worst = std::max(worst, std::abs(y - (30.0 + 10.0 * (x / 80.0) * (x / 80.0))));
+      deepest = std::max(deepest, x);
+    }
+    return (*s)->state() == GuidanceState::finished;
+  }, 120s));
+  const auto& r = (*s)->result();
+  ASSERT_TRUE(r && r->ok()) << (r ? r->error() : "no result");
+  std::printf("real-foam loop: %s after %d commands, plant tip to %.1f mm, off the curve by %.3f mm at most "
+              "(%s)\n", r->value().status.c_str(), r->value().commands, deepest, worst, (*s)->reason().c_str());
+  EXPECT_EQ(r->value().status, "reached") << (*s)->reason();
+  EXPECT_GT(deepest, 75.0);
+  EXPECT_LT(worst, 1.2);  // the paper's maximum tip error
+  EXPECT_EQ((*robot)->robot().plantFailures(), 0u);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QLabel>
+#include <QCheckBox>
 #include <QPushButton>
 #include <QStatusBar>
 #include <QTableWidget>
@@ -224,6 +225,39 @@ class GuideStepTest : public QObject {
     const QImage replayed = w.sceneView()->grabFrame();
     w.grab().save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/replay_step.png"));
     QVERIFY2(stressPixels(replayed) > 500, qPrintable(QString::number(stressPixels(replayed))));
+  }
+
+  // A real foam: the simulated robot's own plant, seen through the tracker; the session simulates none.
+  void realFoamSeenByTheTracker() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.openDemoCase();
+    w.waitForIdle();
+    QVERIFY(w.goToStep(Step::Guide));
+    QVERIFY(w.robotPanel()->useSimulatedRobot());
+    auto* simulated = dynamic_cast<io::SimulatedRobotLink*>(w.robotPanel()->link());
+    QVERIFY(simulated != nullptr);
+    QVERIFY(startRobot(w.robotPanel()));
+    QVERIFY(w.robotPanel()->connectTracker(simulated->robot().port()));
+    QVERIFY(QTest::qWaitFor([&] { return w.robotPanel()->trackerReceiver()->marker("M24").has_value(); }, 5000));
+    w.guidePanel()->setRecordingFolder(tmp_.path());
+    w.guidePanel()->realFoamBox()->setChecked(true);
+    QVERIFY(w.guidePanel()->startSession());
+    // The robot pushes the plant's needle into its foam: 10 mm in, about half a second at 25 mm/s.
+    QVERIFY(QTest::qWaitFor([&] {
+      const auto tip = simulated->robot().plantTip();
+      return tip && tip->x() > 0.010;
+    }, 30000));
+    QVERIFY(w.sceneView()->hasLiveState());
+    QTest::mouseClick(w.guidePanel()->stopButton(), Qt::LeftButton);
+    QVERIFY(w.guidePanel()->session()->wait(std::chrono::seconds(30)));
+    QCOMPARE(QString::fromStdString(w.guidePanel()->session()->result()->value().status), QStringLiteral("cancelled"));
+    auto reader = io::RecordingReader::open(w.guidePanel()->session()->recordingPath());
+    QVERIFY(reader);
+    auto samples = reader->samples();
+    QVERIFY(samples && !samples->poses.empty());
+    QCOMPARE(QString::fromStdString(samples->poses.front().source), QStringLiteral("model"));
   }
 
   // A tracker whose data never arrives pauses the insertion before anything moves.

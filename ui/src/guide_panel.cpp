@@ -41,6 +41,10 @@ GuidePanel::GuidePanel(GuidePlots* plots, QWidget* parent) : QWidget(parent), pl
   followRobot_ = new QCheckBox(tr("Send the commands to the robot while it is inserting"), this);
   followRobot_->setChecked(true);
   layout->addWidget(followRobot_);
+  realFoam_ = new QCheckBox(tr("Real foam: register on the tracker's markers (no simulated foam)"), this);
+  realFoam_->setToolTip(tr("The controller's model follows the foam the tracker sees (markers M0, M1, …) and the "
+                           "robot moves the real needle; without it the foam is simulated"));
+  layout->addWidget(realFoam_);
   status_ = new QLabel(this);
   status_->setObjectName(QStringLiteral("guideStatus"));
   status_->setWordWrap(true);
@@ -93,6 +97,13 @@ bool GuidePanel::startSession() {
   o.robot = followRobot_->isChecked() ? robot_ : nullptr;
   o.trackingFresh = trackingFresh_;
   o.robotFromModel = robotFromModel_;
+  if (realFoam_->isChecked()) {
+    if (!markerSource_ || !o.robot) {
+      emit failed(tr("A real foam needs a connected tracker and a robot that is inserting"));
+      return false;
+    }
+    o.externalMarkers = markerSource_;
+  }
   auto s = io::GuidanceSession::start(std::move(o));
   if (!s) {
     emit failed(tr("The insertion could not start: %1").arg(QString::fromStdString(s.error())));
@@ -187,6 +198,7 @@ void GuidePanel::refresh() {
   pause_->setEnabled(running);
   stop_->setEnabled(running);
   followRobot_->setEnabled(!running);
+  realFoam_->setEnabled(!running);
   pause_->setText(session_ && session_->state() == io::GuidanceState::paused ? tr("Resume") : tr("Pause"));
   if (!hasScenario_) {
     status_->setText(tr("Plan a path first (Plan step)."));

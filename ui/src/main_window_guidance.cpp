@@ -174,9 +174,24 @@ void MainWindow::updateTrackingCheck() {
   std::shared_ptr<const io::TrackerReceiver> tracker = robotPanel_->trackerReceiver();
   if (!tracker) {
     guidePanel_->setTrackingCheck({});
+    guidePanel_->setMarkerSource({});
     return;
   }
   guidePanel_->setTrackingCheck([tracker] { return !tracker->health().stale; });
+  // The real foam's markers, in the order of the model's (M0, M1, … as the tracker names them).
+  const std::size_t count = engine::sceneDescription(engine::paperScenario().controller).markers.size();
+  guidePanel_->setMarkerSource([tracker, count]() -> std::optional<std::vector<engine::Vec3>> {
+    if (tracker->health().stale) return std::nullopt;
+    std::vector<engine::Vec3> markers;
+    for (std::size_t i = 0; i < count; ++i) {
+      std::string name("M");
+      name += std::to_string(i);
+      const auto seen = tracker->marker(name);
+      if (!seen) return std::nullopt;
+      markers.push_back(seen->position);
+    }
+    return markers;
+  });
 }
 
 void MainWindow::showGuidanceFrame(const io::GuidanceFrame& f) {

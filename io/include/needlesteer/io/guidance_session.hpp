@@ -48,6 +48,11 @@ struct GuidanceOptions {
   double maxLag = 0.005;                 // the robot more than this behind the command: stop [m]
   // Polled before each command: false pauses the session (stale tracking data).
   std::function<bool()> trackingFresh;
+  // The real foam: when set (a robot is required), no plant is simulated. Each command, the controller
+  // registers its model on these marker observations (model frame [m], in the order of the scenario's
+  // markers; nothing: none fresh, the session pauses) and the robot moves the real needle. Errors are
+  // then the controller's estimate (no ground truth exists).
+  std::function<std::optional<std::vector<engine::Vec3>>()> externalMarkers;
 };
 
 // The latest state of the plant, for the 3D and AR views (SI units).
@@ -112,6 +117,7 @@ class GuidanceSession {
  private:
   explicit GuidanceSession(GuidanceOptions options);
   void run();
+  engine::Result<engine::ClosedLoopReport> runWithExternalPlant();
   void onCommand(int k, const engine::CommandReport& r, const engine::Pose& commanded);
   void onPlant(const engine::ClosedLoopSample& s, const engine::Scene& plant, const engine::Trajectory& trajectory);
   void event(const std::string& kind, const std::string& message);

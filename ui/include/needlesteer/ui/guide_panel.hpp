@@ -8,6 +8,8 @@
 #include <QWidget>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "needlesteer/io/guidance_session.hpp"
 
@@ -36,6 +38,10 @@ class GuidePanel : public QWidget {
   // The registration for the next sessions: model (image, tracker) frame → robot frame.
   void setRobotFromModel(const Eigen::Isometry3d& robotFromModel) { robotFromModel_ = robotFromModel; }
   const Eigen::Isometry3d& robotFromModel() const { return robotFromModel_; }
+  // The real foam's marker observations for the next sessions (nothing set: the foam is simulated).
+  // Used only when "Real foam" is ticked; polled on the session's worker thread.
+  void setMarkerSource(std::function<std::optional<std::vector<engine::Vec3>>()> source) { markerSource_ = std::move(source); }
+  QCheckBox* realFoamBox() const { return realFoam_; }
   // Where recordings go (default: the application's data folder, recordings/).
   void setRecordingFolder(const QString& folder) { recordingFolder_ = folder; }
   QString recordingFolder() const { return recordingFolder_; }
@@ -77,6 +83,7 @@ class GuidePanel : public QWidget {
   std::string caseJson_ = "{}";
   io::RobotLink* robot_ = nullptr;
   std::function<bool()> trackingFresh_;
+  std::function<std::optional<std::vector<engine::Vec3>>()> markerSource_;
   Eigen::Isometry3d robotFromModel_ = Eigen::Isometry3d::Identity();
   QString recordingFolder_;
   QString lastRecording_;
@@ -91,6 +98,7 @@ class GuidePanel : public QWidget {
 
   QPushButton *start_ = nullptr, *pause_ = nullptr, *stop_ = nullptr;
   QCheckBox* followRobot_ = nullptr;
+  QCheckBox* realFoam_ = nullptr;
   QLabel *status_ = nullptr, *readout_ = nullptr, *recordingLabel_ = nullptr;
 };
 
