@@ -797,6 +797,10 @@
         <source>Hand–eye calibration applied: the next insertion sends its poses in the robot&apos;s frame.</source>
         <translation>Étalonnage main–œil appliqué : la prochaine insertion envoie ses poses dans le repère du robot.</translation>
     </message>
+    <message>
+        <source>Replay: a recorded camera frame cannot be decoded: %1</source>
+        <translation>Relecture : une image de caméra enregistrée ne peut pas être décodée : %1</translation>
+    </message>
 </context>
 <context>
     <name>needlesteer::ui::MeshPanel</name>

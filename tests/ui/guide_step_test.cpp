@@ -20,6 +20,8 @@
 
 #include "needlesteer/io/igtl_channel.hpp"
 #include "needlesteer/io/recording_reader.hpp"
+#include "needlesteer/io/recording_writer.hpp"
+#include "needlesteer/io/scenario_file.hpp"
 #include "needlesteer/io/tracker_receiver.hpp"
 #include "needlesteer/io/robot_simulated_link.hpp"
 #include "needlesteer/ui/ar_camera_pane.hpp"
@@ -258,6 +260,44 @@ class GuideStepTest : public QObject {
     auto samples = reader->samples();
     QVERIFY(samples && !samples->poses.empty());
     QCOMPARE(QString::fromStdString(samples->poses.front().source), QStringLiteral("model"));
+  }
+
+  // A live camera's frames are kept as pixels (JPEG): Replay shows them in that camera's pane.
+  void replayShowsRecordedCameraPixels() {
+    const std::string path = QDir(tmp_.path()).filePath(QStringLiteral("camera.nsrec")).toStdString();
+    {
+      io::RecordingMetadata meta;
+      meta.scenarioJson = io::toScenarioJson(engine::paperScenario());
+      auto writer = io::RecordingWriter::create(path, meta);
+      QVERIFY2(writer, writer ? "" : writer.error().c_str());
+      io::VideoFrameSample f;
+      f.time = 0.010;
+      f.camera = "front";
+      f.frameIndex = 7;
+      f.image = io::CameraFrame(320, 240);
+      for (int y = 0; y < 240; ++y)
+        for (int x = 0; x < 320; ++x) {
+          std::uint8_t* p = f.image.pixel(x, y);
+          p[0] = 30;  // B
+          p[1] = 160;  // G
+          p[2] = 220;  // R
+        }
+      (*writer)->add(std::move(f));
+      QVERIFY((*writer)->close());
+    }
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.goToStep(Step::Replay));
+    QVERIFY(w.replayPanel()->openRecording(QString::fromStdString(path)));
+    QVERIFY(w.replayPanel()->seek(0.010));
+    ui::ArCameraPane* front = w.arView()->front();
+    QCOMPARE(front->frameIndex(), 7);
+    const QImage shown = front->composedImage();
+    QCOMPARE(shown.size(), QSize(320, 240));
+    const QColor c = shown.pixelColor(160, 120);
+    QVERIFY2(std::abs(c.red() - 220) <= 6 && std::abs(c.green() - 160) <= 6 && std::abs(c.blue() - 30) <= 6,
+             qPrintable(c.name()));
   }
 
   // A tracker whose data never arrives pauses the insertion before anything moves.

@@ -281,6 +281,19 @@ bool ArCameraPane::showFrame(int index) {
   return readNext(false);
 }
 
+void ArCameraPane::showRecordedFrame(io::CameraFrame frame) {
+  pause();  // a playing source would replace it at its next tick
+  const bool resized = !hasFrame_ || frame.width != raw_.width || frame.height != raw_.height;
+  raw_ = std::move(frame);
+  hasFrame_ = true;
+  if (resized) updatePose();
+  frameIndex_ = raw_.index;
+  frameTime_ = raw_.time;
+  sourceError_.clear();
+  compose();
+  updateTexts();
+}
+
 bool ArCameraPane::readNext(bool wrap) {
   auto next = source_->next();
   if (next && !*next && wrap && source_->isFile()) {

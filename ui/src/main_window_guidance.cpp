@@ -143,8 +143,20 @@ void MainWindow::createGuidance() {
   }
   // Replayed, a recorded frame of a video file is shown again in its camera's pane.
   connect(replayPanel_, &ReplayPanel::snapshotChanged, this, [this](const io::RecordingSnapshot& snapshot) {
-    if (!snapshot.frame || snapshot.frame->videoPath.empty()) return;
+    if (!snapshot.frame) return;
     ArCameraPane* pane = snapshot.frame->camera == "front" ? arView_->front() : arView_->top();
+    if (snapshot.frame->videoPath.empty()) {  // a camera's pixels, kept in the recording as JPEG
+      if (snapshot.frame->jpeg.empty()) return;
+      auto image = io::decodeImage(snapshot.frame->jpeg);
+      if (!image) {
+        showError(tr("Replay: a recorded camera frame cannot be decoded: %1").arg(QString::fromStdString(image.error())));
+        return;
+      }
+      image->index = snapshot.frame->frameIndex;
+      image->time = snapshot.frame->time;
+      pane->showRecordedFrame(std::move(image).value());
+      return;
+    }
     const QString path = QString::fromStdString(snapshot.frame->videoPath);
     if (pane->sourcePath() != path && !pane->openFile(path)) return;  // the pane says why
     pane->pause();

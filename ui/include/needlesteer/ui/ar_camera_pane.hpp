@@ -78,6 +78,9 @@ class ArCameraPane : public QWidget {
   // Files only: shows frame `index` (for Replay's timeline); false (and the error shown) when there is
   // no such frame.
   bool showFrame(int index);
+  // A recorded frame (Replay: a camera's pixels kept in the recording), with the overlay; the source,
+  // if any, pauses.
+  void showRecordedFrame(io::CameraFrame frame);
   int frameIndex() const { return frameIndex_; }   // of the frame shown; −1 before the first
   double frameTime() const { return frameTime_; }  // [s] on the source's clock
 
