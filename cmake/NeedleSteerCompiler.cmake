@@ -12,6 +12,10 @@ target_compile_options(needlesteer_warnings INTERFACE -Wall -Wextra -Wpedantic -
 if(NEEDLESTEER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12's flow analysis under the sanitizers reports uninitialised boost::optional storage inside
+  # CGAL's Labeled_mesh_domain_3 (inlined into our meshing code, so SYSTEM includes do not hide it); the
+  # release build has no such warning.
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
 # Helper: declare a NeedleSteer library from the sources under its folder.
