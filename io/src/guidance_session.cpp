@@ -65,9 +65,13 @@ GuidanceSession::~GuidanceSession() {
 }
 
 void GuidanceSession::pause() {
-  if (finished_ || pause_.exchange(true)) return;
-  setReason("paused by the operator");
-  event("pause", "paused by the operator");
+  if (!finished_) hold("paused by the operator");
+}
+
+void GuidanceSession::hold(const std::string& why) {
+  if (pause_.exchange(true)) return;  // paused already: the first reason stands
+  setReason(why);
+  event("pause", why);
 }
 
 void GuidanceSession::resume() {
@@ -169,10 +173,7 @@ void GuidanceSession::onCommand(int k, const engine::CommandReport& r, const eng
   // Nothing goes to the robot once the operator paused or stopped, or while tracking is stale.
   if (cancel_ || pause_) return;
   if (options_.trackingFresh && !options_.trackingFresh()) {
-    if (!pause_.exchange(true)) {
-      setReason("tracking data stale");
-      event("pause", "tracking data stale");
-    }
+    hold("tracking data stale");
     return;
   }
   if (options_.robot) followWithRobot(commanded);
@@ -193,10 +194,7 @@ void GuidanceSession::followWithRobot(const engine::Pose& commandedModel) {
   const engine::Pose commanded = toRobot(commandedModel);
   if (rs == RobotState::paused) {
     following_ = false;
-    if (!pause_.exchange(true)) {
-      setReason("the robot was paused");
-      event("pause", "the robot was paused");
-    }
+    hold("the robot was paused");
     return;
   }
   if (rs != RobotState::inserting) {
@@ -277,10 +275,7 @@ engine::Result<engine::ClosedLoopReport> GuidanceSession::runWithExternalPlant()
     next += period;
     seen = options_.externalMarkers();
     if (!seen || seen->size() != markers) {
-      if (!pause_.exchange(true)) {
-        setReason("tracking data stale");
-        event("pause", "tracking data stale");
-      }
+      hold("tracking data stale");
       --k;
       continue;
     }

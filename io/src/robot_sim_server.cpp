@@ -9,6 +9,12 @@
 
 namespace needlesteer::io {
 
+std::string tissueMarkerName(std::size_t i) {
+  std::string name("M");  // appended, not "M" + ...: GCC 12 warns falsely (-Wrestrict) on that
+  name += std::to_string(i);
+  return name;
+}
+
 namespace {
 
 // Which phase each command is valid in, and where it leads.
@@ -423,9 +429,7 @@ void RobotSimServer::sendPlantOutput(std::vector<Client>& clients) {
   pts.deviceName = options_.markerDevice;
   pts.timestamp = now;
   for (std::size_t i = 0; i < markers.size(); ++i) {
-    std::string name("M");  // appended, not "M" + ...: GCC 12 warns falsely (-Wrestrict) on that
-    name += std::to_string(i);
-    pts.points.push_back({name, "TissueMarkers", {255, 255, 0, 255},
+    pts.points.push_back({tissueMarkerName(i), "TissueMarkers", {255, 255, 0, 255},
                           options_.trackerFromRobot * markers[i] * 1e3, 1.0, "Plant"});
   }
   if (auto b = encodePoints(pts)) broadcast(clients, *b);

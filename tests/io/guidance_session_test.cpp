@@ -256,13 +256,6 @@ TEST(GuidanceSession, AnErrorInsideTheLoopStopsTheRobot) {
 namespace needlesteer::io {
 namespace {
 
-// The marker name the simulated robot's plant streams (POINT "TissueMarkers": M0 … M24).
-std::string markerName(std::size_t i) {
-  std::string name("M");  // appended: GCC 12 warns falsely (-Wrestrict) on "M" + std::to_string(i)
-  name += std::to_string(i);
-  return name;
-}
-
 // Fig. 11 across the network: no plant simulated by the session. The controller registers on the
 // markers that a tracker reads from the simulated robot's own plant (another simulation, in the robot's
 // process side), and the robot pushes that plant's needle. The plant's tip must follow the paper's curve
@@ -286,7 +279,7 @@ TEST(GuidanceSession, ARealFoamSeenByTheTrackerIsFollowedThroughTheNetwork) {
     if (t->health().stale) return std::nullopt;
     std::vector<engine::Vec3> m;
     for (std::size_t i = 0; i < count; ++i) {
-      const auto seen = t->marker(markerName(i));
+      const auto seen = t->marker(tissueMarkerName(i));
       if (!seen) return std::nullopt;
       m.push_back(seen->position);
     }

@@ -283,9 +283,14 @@ bool ArCameraPane::showFrame(int index) {
 
 void ArCameraPane::showRecordedFrame(io::CameraFrame frame) {
   pause();  // a playing source would replace it at its next tick
+  setFrame(std::move(frame));
+}
+
+void ArCameraPane::setFrame(io::CameraFrame frame) {
   const bool resized = !hasFrame_ || frame.width != raw_.width || frame.height != raw_.height;
   raw_ = std::move(frame);
   hasFrame_ = true;
+  // A camera may report another size before its first frame than it delivers: estimate at the real one.
   if (resized) updatePose();
   frameIndex_ = raw_.index;
   frameTime_ = raw_.time;
@@ -318,16 +323,7 @@ bool ArCameraPane::readNext(bool wrap) {
     showSourceError(tr("The video '%1' gives no frame here.").arg(sourceName()));
     return false;
   }
-  const bool resized = !hasFrame_ || (*next)->width != raw_.width || (*next)->height != raw_.height;
-  raw_ = std::move(**next);
-  hasFrame_ = true;
-  // A camera may report another size before its first frame than it delivers: estimate at the real one.
-  if (resized) updatePose();
-  frameIndex_ = raw_.index;
-  frameTime_ = raw_.time;
-  sourceError_.clear();
-  compose();
-  updateTexts();
+  setFrame(std::move(**next));
   emit frameShown(frameIndex_, frameTime_);
   return true;
 }

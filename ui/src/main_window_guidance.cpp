@@ -8,6 +8,7 @@
 #include <QStackedWidget>
 
 #include "needlesteer/io/case_scenario.hpp"
+#include "needlesteer/io/robot_sim_server.hpp"
 #include "needlesteer/io/tracker_receiver.hpp"
 #include "needlesteer/ui/ar_camera_pane.hpp"
 #include "needlesteer/ui/ar_view.hpp"
@@ -196,9 +197,7 @@ void MainWindow::updateTrackingCheck() {
     if (tracker->health().stale) return std::nullopt;
     std::vector<engine::Vec3> markers;
     for (std::size_t i = 0; i < count; ++i) {
-      std::string name("M");
-      name += std::to_string(i);
-      const auto seen = tracker->marker(name);
+      const auto seen = tracker->marker(io::tissueMarkerName(i));
       if (!seen) return std::nullopt;
       markers.push_back(seen->position);
     }

@@ -129,6 +129,7 @@ class GuidanceSession {
   std::atomic<bool> pause_{false}, cancel_{false}, finished_{false};
   void followWithRobot(const engine::Pose& commandedModel);
   void refuse(const std::string& why);
+  void hold(const std::string& why);  // pauses (once) and says why
   engine::Pose toRobot(const engine::Pose& model) const;
 
   // The simulation thread's (hooks.command; in the threaded loop the plant has its own thread):

@@ -62,6 +62,8 @@ struct RobotSimOptions {
   int maxPlantFailures = 20;      // plant steps failed in a row before the robot faults and stops
 };
 engine::Status validate(const RobotSimOptions& options);
+// The name of the plant's i-th marker in its POINT stream (M0, M1, …), in the order of the scene's markers.
+std::string tissueMarkerName(std::size_t i);
 
 struct ReceivedTarget {
   engine::Pose pose;       // as read from the wire [m]

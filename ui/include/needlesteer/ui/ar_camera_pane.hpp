@@ -127,6 +127,7 @@ class ArCameraPane : public QWidget {
   void errorShown(const QString& message);
 
  private:
+  void setFrame(io::CameraFrame frame);  // shows it (overlay, texts); the pose again on a new size
   void chooseFile();
   void onTimer();
   bool readNext(bool wrap);
