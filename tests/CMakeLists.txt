@@ -26,6 +26,8 @@ if(NOT NEEDLESTEER_ENGINE_ONLY)
   # other end of the wire.
   add_dependencies(needlesteer_io_tests needlesteer-cli)
   target_link_libraries(needlesteer_io_tests PRIVATE needlesteer::openigtlink)
+  # A few io tests check an internal piece directly (e.g. the simulated robot's plant).
+  target_include_directories(needlesteer_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
   add_subdirectory(ui)
   add_subdirectory(app)
 endif()

@@ -1,6 +1,8 @@
 #include "robot_sim_plant.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace needlesteer::io {
 
@@ -35,12 +37,37 @@ engine::Result<std::unique_ptr<RobotSimPlant>> RobotSimPlant::create(const engin
 }
 
 RobotSimPlant::RobotSimPlant(engine::Scene scene, const engine::ModelParameters& model, const engine::Pose& base)
-    : scene_(std::move(scene)), needleBase_(base), sigma_(model.markerNoise), rng_(model.markerSeed) {}
+    : scene_(std::move(scene)), needleBase_(base), current_(base), sigma_(model.markerNoise), rng_(model.markerSeed) {}
 
 engine::Result<RobotSimPlant::Output> RobotSimPlant::step(const engine::Pose& robot) {
-  scene_->setRobotPose(robot);
-  auto r = scene_->step();
-  if (!r) return engine::Error{r.error()};
+  const engine::Pose from = current_;
+  const double distance = (robot.position - from.position).norm();
+  const double angle = from.orientation.angularDistance(robot.orientation);
+  const double increments = std::ceil(std::max(distance / kMaxTranslation, angle / kMaxRotation) - 1e-9);
+  if (!(increments <= kMaxIncrements)) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "the robot moved %.1f mm and %.1f deg since the plant's last step: more than one step follows "
+                  "(%.0f mm, %.1f deg)",
+                  distance * 1e3, angle * 180 / M_PI, kMaxIncrements * kMaxTranslation * 1e3,
+                  kMaxIncrements * kMaxRotation * 180 / M_PI);
+    return engine::Error{text};
+  }
+  const int n = std::max(1, static_cast<int>(increments));
+  for (int k = 1; k <= n; ++k) {
+    const double s = static_cast<double>(k) / n;
+    engine::Pose p;
+    p.position = k == n ? robot.position : engine::Vec3(from.position + s * (robot.position - from.position));
+    p.orientation = k == n ? robot.orientation : from.orientation.slerp(s, robot.orientation);
+    scene_->setRobotPose(p);
+    auto r = scene_->step();
+    if (!r) {
+      scene_->setRobotPose(current_);
+      return engine::Error{r.error()};
+    }
+    current_ = p;
+    ++increments_;
+  }
   Output out;
   const auto& x = scene_->tissue().positions();
   for (const auto& m : scene_->observations().modelPoints()) {

@@ -1,8 +1,11 @@
 #pragma once
 // The plant of the simulated robot (robot_sim_server.hpp): an engine::Scene built from
 // engine::sceneDescription(ModelParameters), whose robot is the simulated robot. Each step puts the
-// plant's robot at the pose given and advances the plant by one Scene::step() (a failed step is rolled
-// back by the engine); its outputs are the markers (the model points in the deformed mesh, with the
+// plant's robot at the pose given and advances the plant by Scene::step()s, one per increment of at
+// most kMaxTranslation and kMaxRotation along the way from the pose of its last step (a failed step is
+// rolled back by the engine): the foam then follows the same path of the needle whatever the times at
+// which the server's plant thread samples the robot, so a loaded machine gives the same foam as an idle
+// one (puncture and friction depend on the path, not only on where it ends). Its outputs are the markers (the model points in the deformed mesh, with the
 // plant's Gaussian noise σ = markers.noise, seed markers.seed) and the needle tip, in the plant's
 // frame, which is the robot's frame [m]. Used from one thread: the server's plant thread.
 #include <memory>
@@ -27,14 +30,28 @@ class RobotSimPlant {
     std::vector<engine::Vec3> markers;  // with noise [m]
     engine::Vec3 tip = engine::Vec3::Zero();
   };
-  // One plant step with its robot at `robot`; on failure the plant is as before the step.
+  // The largest robot motion of one plant step: the closed loop's per-command step at 25 mm/s is
+  // 0.27 mm (engine::InverseControllerSettings), the robot's per-tick one at 100 Hz 0.25 mm.
+  static constexpr double kMaxTranslation = 0.1e-3;  // [m]
+  static constexpr double kMaxRotation = 1e-3;       // [rad]
+  // A robot that moved further than this many increments since the last step (20 mm or 0.2 rad) has
+  // jumped, not moved: the step fails and the plant stays where it was (the server faults the robot
+  // after RobotSimOptions::maxPlantFailures such steps in a row).
+  static constexpr int kMaxIncrements = 200;
+
+  // Moves the plant's robot to `robot` in steps of at most the increments above; the outputs are
+  // those of the last step. On failure the plant stays where its last successful step left it.
   engine::Result<Output> step(const engine::Pose& robot);
+  // Plant steps taken (increments), for the tests.
+  std::size_t increments() const { return increments_; }
 
  private:
   RobotSimPlant(engine::Scene scene, const engine::ModelParameters& model, const engine::Pose& base);
 
   std::optional<engine::Scene> scene_;
   engine::Pose needleBase_;
+  engine::Pose current_;  // the pose of the last successful step
+  std::size_t increments_ = 0;
   double sigma_;
   std::mt19937 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};

@@ -110,7 +110,8 @@ TEST(RobotSimPlant, ATrackerBesideTheRobotLinkReceivesThePaperPlantsMarkersAtRes
   tc.port = (*sim)->port();
   auto tracker = TrackerReceiver::start(tc);
   ASSERT_TRUE(tracker) << tracker.error();
-  ASSERT_TRUE(test::waitFor([&] { return (*tracker)->marker("M24").has_value(); }, 5000ms));
+  // The markers and the tip come in two POINT messages (docs/robot-protocol.md): wait for both.
+  ASSERT_TRUE(test::waitFor([&] { return (*tracker)->marker("M24") && (*tracker)->marker("NeedleTip"); }, 5000ms));
   ASSERT_TRUE(test::waitFor([&] { return (*sim)->clientCount() == 2; }, 2000ms));
   const auto rest = paperRestMarkers();
   ASSERT_EQ((*sim)->plantMarkers().size(), rest.size());
@@ -170,6 +171,7 @@ TEST(RobotSimPlant, TheRobotDrivesThePlantNeedleAndTheFoamsMarkersFollowNearTheN
   const Vec3 tipIn = *s.plantTip();
   EXPECT_NEAR(tipIn.x() - tip0.x(), 0.015, 2e-4);
   EXPECT_NEAR(tipIn.x() - s.pose().position.x(), engine::paper::kNeedleLength, 2e-4);
+  std::printf("tip in: y %.4f z %.4f mm off the base's axis\n", (tipIn.y() - home.position.y()) * 1e3, (tipIn.z() - home.position.z()) * 1e3);
   EXPECT_NEAR(tipIn.y(), home.position.y(), 1e-4);
 
   engine::Pose side = in;
