@@ -344,7 +344,10 @@ void RecordingWriter::run() {
       committed_ += n;
     }
     written_.notify_all();
-    if (stop_ && queue_.empty()) return;
+    // Samples dropped while the last batch was being written (the lock released) are reported by
+    // one more pass before the end: closing must not lose their "dropped" event.
+    const bool dropsUnreported = error_.empty() && dropped_ > droppedReported_;
+    if (stop_ && queue_.empty() && !dropsUnreported) return;
   }
 }
 

@@ -521,6 +521,39 @@ TEST(Recording, FullQueueDropsVideoFramesAndCountsThem) {
   EXPECT_EQ(summary->dropped, 41u);
 }
 
+// A sample dropped while the writer thread writes a batch (its lock released), then the close: the
+// last "dropped" event must still be written. Each run queues 3000 events, waits until the writer has
+// taken them (commits every millisecond), drops a sample over the cap while they are written, closes.
+TEST(Recording, ADropDuringTheLastWriteIsReportedWhenClosing) {
+  test::TempDir dir("recording_drop_close");
+  RecordingWriterOptions options;
+  options.maxQueueBytes = 4 << 20;  // 3000 events fit (about 0.4 KB each)
+  options.commitInterval = std::chrono::milliseconds(1);
+  SimulationStateSample huge;  // 3 x 200000 doubles = 4.8 MB, over the cap
+  huge.needleNodes = Eigen::Matrix3Xd::Random(3, 200000);
+  for (int run = 0; run < 10; ++run) {
+    const std::string path = (dir / ("run" + std::to_string(run) + ".nsrec")).string();
+    std::size_t dropped = 0;
+    {
+      auto writer = RecordingWriter::create(path, {}, options);
+      ASSERT_TRUE(writer) << writer.error();
+      auto& w = **writer;
+      for (int i = 0; i < 3000; ++i) w.add(EventSample{i * 1e-3, "note", "n"});
+      std::this_thread::sleep_for(std::chrono::milliseconds(3));
+      w.add(huge);
+      ASSERT_TRUE(w.close()) << w.status().error();
+      dropped = w.dropped();
+    }
+    ASSERT_EQ(dropped, 1u);
+    auto reader = RecordingReader::open(path);
+    ASSERT_TRUE(reader) << reader.error();
+    auto all = reader->samples();
+    ASSERT_TRUE(all) << all.error();
+    ASSERT_EQ(all->events.size(), 3001u) << "run " << run;
+    ASSERT_EQ(droppedEventSum(*all), 1u) << "run " << run;
+  }
+}
+
 TEST(Recording, FullQueueMakesRoomByDroppingQueuedFrames) {
   test::TempDir dir("recording_evict");
   const std::string path = (dir / "evict.nsrec").string();
