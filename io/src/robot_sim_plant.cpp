@@ -39,21 +39,21 @@ engine::Result<std::unique_ptr<RobotSimPlant>> RobotSimPlant::create(const engin
 RobotSimPlant::RobotSimPlant(engine::Scene scene, const engine::ModelParameters& model, const engine::Pose& base)
     : scene_(std::move(scene)), needleBase_(base), current_(base), sigma_(model.markerNoise), rng_(model.markerSeed) {}
 
-engine::Result<RobotSimPlant::Output> RobotSimPlant::step(const engine::Pose& robot) {
+engine::Result<RobotSimPlant::Output> RobotSimPlant::step(const engine::Pose& robot,
+                                                          const std::function<void(const Output&)>& onIncrement) {
   const engine::Pose from = current_;
   const double distance = (robot.position - from.position).norm();
   const double angle = from.orientation.angularDistance(robot.orientation);
-  const double increments = std::ceil(std::max(distance / kMaxTranslation, angle / kMaxRotation) - 1e-9);
-  if (!(increments <= kMaxIncrements)) {
+  if (!(distance <= kMaxJump) || !(angle <= kMaxJumpRotation)) {
     char text[200];
     std::snprintf(text, sizeof text,
                   "the robot moved %.1f mm and %.1f deg since the plant's last step: more than one step follows "
                   "(%.0f mm, %.1f deg)",
-                  distance * 1e3, angle * 180 / M_PI, kMaxIncrements * kMaxTranslation * 1e3,
-                  kMaxIncrements * kMaxRotation * 180 / M_PI);
+                  distance * 1e3, angle * 180 / M_PI, kMaxJump * 1e3, kMaxJumpRotation * 180 / M_PI);
     return engine::Error{text};
   }
-  const int n = std::max(1, static_cast<int>(increments));
+  const double increments = std::ceil(std::max(distance / kMaxTranslation, angle / kMaxRotation) - 1e-9);
+  const int n = std::clamp(static_cast<int>(increments), 1, kMaxIncrements);
   for (int k = 1; k <= n; ++k) {
     const double s = static_cast<double>(k) / n;
     engine::Pose p;
@@ -67,7 +67,12 @@ engine::Result<RobotSimPlant::Output> RobotSimPlant::step(const engine::Pose& ro
     }
     current_ = p;
     ++increments_;
+    if (k < n && onIncrement) onIncrement(output());
   }
+  return output();
+}
+
+RobotSimPlant::Output RobotSimPlant::output() {
   Output out;
   const auto& x = scene_->tissue().positions();
   for (const auto& m : scene_->observations().modelPoints()) {

@@ -273,7 +273,15 @@ void RobotSimServer::runPlant() {
       if (phase_ == "FAULT") continue;
       robot = pose_;
     }
-    auto out = plant_->step(robot);
+    // Each increment's outputs are published as it is taken: a long way (a late sample on a loaded
+    // machine) does not leave the tracker without markers until its end.
+    auto publish = [this](const RobotSimPlant::Output& o) {
+      std::lock_guard lock(plantMutex_);
+      plantMarkers_ = o.markers;
+      plantTip_ = o.tip;
+      ++plantOutputs_;
+    };
+    auto out = plant_->step(robot, publish);
     if (out) {
       failedInRow = 0;
       ++plantSteps_;

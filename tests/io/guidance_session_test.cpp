@@ -298,7 +298,9 @@ TEST(GuidanceSession, ARealFoamSeenByTheTrackerIsFollowedThroughTheNetwork) {
       deepest = std::max(deepest, x);
     }
     return (*s)->state() == GuidanceState::finished;
-  }, 120s));
+  }, 120s)) << "state " << static_cast<int>((*s)->state()) << ": " << (*s)->reason() << "; plant failures "
+             << (*robot)->robot().plantFailures() << " (" << (*robot)->robot().plantError() << "), tracking age "
+             << t->health().age << " s";
   const auto& r = (*s)->result();
   ASSERT_TRUE(r && r->ok()) << (r ? r->error() : "no result");
   std::printf("real-foam loop: %s after %d commands, plant tip to %.1f mm, off the curve by %.3f mm at most "

@@ -1,7 +1,6 @@
 // The simulated robot's plant (io/src/robot_sim_plant.hpp) moves its needle in increments of at most
-// 0.1 mm whatever distance it is asked to cover in one call: the server's plant thread samples the
-// robot at times set by the machine's load, and the foam must not depend on them. Deterministic, no
-// threads, no network.
+// 0.1 mm, up to 10 a call: the server's plant thread samples the robot at times set by the machine's
+// load, and the foam must not depend on them. Deterministic, no threads, no network.
 #include <gtest/gtest.h>
 
 #include "needlesteer/engine/paper_setup.hpp"
@@ -21,32 +20,51 @@ std::unique_ptr<RobotSimPlant> makePlant() {
   return p ? std::move(p).value() : nullptr;
 }
 
-TEST(RobotSimPlantSteps, OneCallOver15mmTakesThePathOf150CallsOfATenthOfAMillimetre) {
-  auto once = makePlant();
+// The needle pushed 15 mm into the foam along its axis, sampled at 1 mm a call (a late sample) or at
+// 0.1 mm a call: the same 150 steps.
+TEST(RobotSimPlantSteps, CallsOfOneMillimetreTakeThePathOfCallsOfATenthOfAMillimetre) {
+  auto coarse = makePlant();
   auto fine = makePlant();
-  ASSERT_TRUE(once && fine);
-  const engine::Pose base = once->needleBase();
-  engine::Pose end = base;
-  end.position.x() += 0.015;  // 15 mm along the needle's axis, into the foam
-  auto a = once->step(end);
-  ASSERT_TRUE(a) << a.error();
-  EXPECT_EQ(once->increments(), 150u);  // 15 mm / 0.1 mm
-
-  RobotSimPlant::Output b;
-  for (int k = 1; k <= 150; ++k) {
+  ASSERT_TRUE(coarse && fine);
+  const engine::Pose base = coarse->needleBase();
+  const auto at = [&](double depth) {
     engine::Pose p = base;
-    p.position.x() += 0.015 * k / 150.0;
-    auto r = fine->step(p);
+    p.position.x() += depth;
+    return p;
+  };
+  RobotSimPlant::Output a, b;
+  std::vector<Vec3> tips;  // the increments' before the last of each call, as they are taken
+  for (int k = 1; k <= 15; ++k) {
+    auto r = coarse->step(at(1e-3 * k), [&](const RobotSimPlant::Output& o) { tips.push_back(o.tip); });
+    ASSERT_TRUE(r) << "call " << k << ": " << r.error();
+    a = *r;
+  }
+  EXPECT_EQ(coarse->increments(), 150u);  // 15 mm / 0.1 mm
+  EXPECT_EQ(tips.size(), 15u * 9u);
+  for (int k = 1; k <= 150; ++k) {
+    auto r = fine->step(at(0.015 * k / 150.0));
     ASSERT_TRUE(r) << "call " << k << ": " << r.error();
     b = *r;
   }
   EXPECT_EQ(fine->increments(), 150u);
   // The same 150 poses, the same deterministic steps: the same foam to rounding.
-  EXPECT_LT((a->tip - b.tip).norm(), 1e-12);
-  ASSERT_EQ(a->markers.size(), b.markers.size());
-  for (std::size_t i = 0; i < a->markers.size(); ++i) EXPECT_LT((a->markers[i] - b.markers[i]).norm(), 1e-12) << i;
+  EXPECT_LT((a.tip - b.tip).norm(), 1e-12);
+  ASSERT_EQ(a.markers.size(), b.markers.size());
+  for (std::size_t i = 0; i < a.markers.size(); ++i) EXPECT_LT((a.markers[i] - b.markers[i]).norm(), 1e-12) << i;
   // The needle went in: a straight needle pushed along its axis, the tip moved as its base.
-  EXPECT_NEAR(a->tip.x() - base.position.x(), engine::paper::kNeedleLength + 0.015, 2e-4);
+  EXPECT_NEAR(a.tip.x() - base.position.x(), engine::paper::kNeedleLength + 0.015, 2e-4);
+}
+
+// A plant that fell behind catches up in 10 longer increments: 5 mm in one call.
+TEST(RobotSimPlantSteps, ALateSampleIsCaughtUpInTenIncrements) {
+  auto plant = makePlant();
+  ASSERT_TRUE(plant);
+  engine::Pose p = plant->needleBase();
+  p.position.x() += 0.005;
+  auto r = plant->step(p);
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_EQ(plant->increments(), 10u);
+  EXPECT_NEAR(r->tip.x() - plant->needleBase().position.x(), engine::paper::kNeedleLength + 0.005, 2e-4);
 }
 
 TEST(RobotSimPlantSteps, ARotationIsDividedIntoMilliradians) {
@@ -66,16 +84,16 @@ TEST(RobotSimPlantSteps, ARobotThatJumpedFurtherThan20mmIsAFailedStepAndThePlant
   auto plant = makePlant();
   ASSERT_TRUE(plant);
   engine::Pose jumped = plant->needleBase();
-  jumped.position.y() += 0.0201;  // 201 increments
+  jumped.position.y() += 0.0201;  // beyond 20 mm
   auto r = plant->step(jumped);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().find("the robot moved 20.1 mm"), std::string::npos) << r.error();
   EXPECT_EQ(plant->increments(), 0u);
-  // 20 mm is still one step (200 increments), from where the plant stayed.
+  // 20 mm is still one step (10 increments), from where the plant stayed.
   jumped.position.y() -= 0.0001;
   auto ok = plant->step(jumped);
   ASSERT_TRUE(ok) << ok.error();
-  EXPECT_EQ(plant->increments(), 200u);
+  EXPECT_EQ(plant->increments(), 10u);
   EXPECT_NEAR(ok->tip.y() - plant->needleBase().position.y(), 0.020, 1e-9);
 }
 

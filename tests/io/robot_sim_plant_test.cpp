@@ -171,8 +171,12 @@ TEST(RobotSimPlant, TheRobotDrivesThePlantNeedleAndTheFoamsMarkersFollowNearTheN
   const Vec3 tipIn = *s.plantTip();
   EXPECT_NEAR(tipIn.x() - tip0.x(), 0.015, 2e-4);
   EXPECT_NEAR(tipIn.x() - s.pose().position.x(), engine::paper::kNeedleLength, 2e-4);
+  // Sideways it stays on the axis within a fraction of the needle's 0.8 mm diameter: the tetrahedra
+  // of the box mesh are not mirror-symmetric about y = 30 mm, and how far that lets the tip drift
+  // depends on the increments the plant took (0.01 mm at 0.1 mm each; 0.16 mm was seen with 0.25 to
+  // 0.5 mm steps on a loaded machine).
   std::printf("tip in: y %.4f z %.4f mm off the base's axis\n", (tipIn.y() - home.position.y()) * 1e3, (tipIn.z() - home.position.z()) * 1e3);
-  EXPECT_NEAR(tipIn.y(), home.position.y(), 1e-4);
+  EXPECT_NEAR(tipIn.y(), home.position.y(), 0.3e-3);
 
   engine::Pose side = in;
   side.position.y() += 0.003;
