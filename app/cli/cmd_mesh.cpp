@@ -11,7 +11,7 @@
 #include "needlesteer/io/image_import.hpp"
 #include "needlesteer/io/label_image_file.hpp"
 #include "needlesteer/io/meshing.hpp"
-#include "needlesteer/io/scene_file.hpp"
+#include "needlesteer/io/tet_mesh_file.hpp"
 #include "needlesteer/io/segmentation.hpp"
 
 namespace needlesteer::cli {

@@ -22,7 +22,7 @@
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
-#include "needlesteer/io/scene_file.hpp"
+#include "needlesteer/io/tet_mesh_file.hpp"
 
 namespace needlesteer::io {
 

@@ -13,7 +13,7 @@
 #include <filesystem>
 
 #include "needlesteer/io/phantom.hpp"
-#include "needlesteer/io/scene_file.hpp"
+#include "needlesteer/io/tet_mesh_file.hpp"
 
 using namespace needlesteer;
 using namespace needlesteer::io;
