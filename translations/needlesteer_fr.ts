@@ -328,6 +328,34 @@
         <source>A real foam needs a connected tracker and a robot that is inserting</source>
         <translation>Une mousse réelle demande un localisateur connecté et un robot en insertion</translation>
     </message>
+    <message>
+        <source>Register the foam</source>
+        <translation>Recaler la mousse</translation>
+    </message>
+    <message>
+        <source>Fit the markers the tracker sees now onto the model&apos;s (the foam at rest): needed before a real foam is guided</source>
+        <translation>Ajuster les marqueurs que voit le localisateur sur ceux du modèle (mousse au repos) : nécessaire avant de guider une vraie mousse</translation>
+    </message>
+    <message>
+        <source>Foam registration: none</source>
+        <translation>Recalage de la mousse : aucun</translation>
+    </message>
+    <message>
+        <source>Register the foam to the tracker first (Register the foam): the tracker&apos;s frame is not the model&apos;s</source>
+        <translation>Recalez d&apos;abord la mousse sur le localisateur (Recaler la mousse) : le repère du localisateur n&apos;est pas celui du modèle</translation>
+    </message>
+    <message>
+        <source>Foam registration: no planned case</source>
+        <translation>Recalage de la mousse : aucun cas planifié</translation>
+    </message>
+    <message>
+        <source>Foam registration: the tracker sees no fresh markers M0, M1, … (connect it first)</source>
+        <translation>Recalage de la mousse : le localisateur ne voit aucun marqueur récent M0, M1, … (connectez-le d&apos;abord)</translation>
+    </message>
+    <message>
+        <source>Foam registered on %1 markers: RMS %2 mm, largest %3 mm (M%4)</source>
+        <translation>Mousse recalée sur %1 marqueurs : RMS %2 mm, plus grand %3 mm (M%4)</translation>
+    </message>
 </context>
 <context>
     <name>needlesteer::ui::GuidePlots</name>

@@ -245,6 +245,18 @@ class GuideStepTest : public QObject {
     QVERIFY(QTest::qWaitFor([&] { return w.robotPanel()->trackerReceiver()->marker("M24").has_value(); }, 5000));
     w.guidePanel()->setRecordingFolder(tmp_.path());
     w.guidePanel()->realFoamBox()->setChecked(true);
+    // Not before the foam is registered to the tracker: its frame is not known to be the model's.
+    QVERIFY(!w.guidePanel()->startSession());
+    QVERIFY(w.guidePanel()->session() == nullptr);
+    QVERIFY2(w.lastError().contains(QStringLiteral("Register the foam")), qPrintable(w.lastError()));
+    // The simulated robot's tracker frame is its plant's, the model's: the fit is the identity, to the
+    // wire's float32 millimetres.
+    QTest::mouseClick(w.guidePanel()->registerFoamButton(), Qt::LeftButton);
+    const auto& reg = w.guidePanel()->foamRegistration();
+    QVERIFY2(reg.has_value(), qPrintable(w.guidePanel()->foamRegistrationLabel()->text()));
+    QVERIFY2(reg->max < 1e-6, qPrintable(QString::number(reg->max)));
+    QVERIFY(reg->modelFromTracker.isApprox(Eigen::Isometry3d::Identity(), 1e-6));
+    QVERIFY(w.guidePanel()->foamRegistrationLabel()->text().startsWith(QStringLiteral("Foam registered on 25 markers")));
     QVERIFY(w.guidePanel()->startSession());
     // The robot pushes the plant's needle into its foam: 10 mm in, about half a second at 25 mm/s.
     QVERIFY(QTest::qWaitFor([&] {

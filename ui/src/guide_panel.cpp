@@ -45,6 +45,17 @@ GuidePanel::GuidePanel(GuidePlots* plots, QWidget* parent) : QWidget(parent), pl
   realFoam_->setToolTip(tr("The controller's model follows the foam the tracker sees (markers M0, M1, …) and the "
                            "robot moves the real needle; without it the foam is simulated"));
   layout->addWidget(realFoam_);
+  auto* registration = new QHBoxLayout();
+  registerFoam_ = new QPushButton(tr("Register the foam"), this);
+  registerFoam_->setToolTip(tr("Fit the markers the tracker sees now onto the model's (the foam at rest): needed "
+                               "before a real foam is guided"));
+  foamLabel_ = new QLabel(tr("Foam registration: none"), this);
+  foamLabel_->setObjectName(QStringLiteral("foamRegistration"));
+  foamLabel_->setWordWrap(true);
+  registration->addWidget(registerFoam_);
+  registration->addWidget(foamLabel_, 1);
+  layout->addLayout(registration);
+  connect(registerFoam_, &QPushButton::clicked, this, &GuidePanel::registerFoam);
   status_ = new QLabel(this);
   status_->setObjectName(QStringLiteral("guideStatus"));
   status_->setWordWrap(true);
@@ -102,7 +113,20 @@ bool GuidePanel::startSession() {
       emit failed(tr("A real foam needs a connected tracker and a robot that is inserting"));
       return false;
     }
-    o.externalMarkers = markerSource_;
+    if (!foamRegistration_ || registeredModel_ != io::restMarkers(scenario_.controller)) {
+      emit failed(tr("Register the foam to the tracker first (Register the foam): the tracker's frame is not the "
+                     "model's"));
+      return false;
+    }
+    // The markers into the model's frame; the robot's poses from it through the tracker's.
+    const Eigen::Isometry3d modelFromTracker = foamRegistration_->modelFromTracker;
+    o.externalMarkers = [source = markerSource_, modelFromTracker]() -> std::optional<std::vector<engine::Vec3>> {
+      auto seen = source();
+      if (seen)
+        for (engine::Vec3& p : *seen) p = modelFromTracker * p;
+      return seen;
+    };
+    o.robotFromModel = robotFromModel_ * modelFromTracker.inverse();
   }
   auto s = io::GuidanceSession::start(std::move(o));
   if (!s) {
@@ -122,6 +146,29 @@ bool GuidePanel::startSession() {
   recordingLabel_->setText(tr("Recording to %1").arg(QDir::toNativeSeparators(path)));
   refresh();
   emit started();
+  return true;
+}
+
+bool GuidePanel::registerFoam() {
+  emit aboutToRegister();
+  const auto fail = [this](const QString& why) {
+    foamLabel_->setText(why);
+    emit failed(why);
+    return false;
+  };
+  if (!hasScenario_) return fail(tr("Foam registration: no planned case"));
+  const std::optional<std::vector<engine::Vec3>> seen = markerSource_ ? markerSource_() : std::nullopt;
+  if (!seen) return fail(tr("Foam registration: the tracker sees no fresh markers M0, M1, … (connect it first)"));
+  const std::vector<engine::Vec3> model = io::restMarkers(scenario_.controller);
+  auto r = io::registerFoam(*seen, model);
+  if (!r) return fail(QString::fromStdString(r.error()));
+  foamRegistration_ = *r;
+  registeredModel_ = model;
+  foamLabel_->setText(tr("Foam registered on %1 markers: RMS %2 mm, largest %3 mm (M%4)")
+                          .arg(model.size())
+                          .arg(r->rms * kMm, 0, 'f', 2)
+                          .arg(r->max * kMm, 0, 'f', 2)
+                          .arg(r->worst));
   return true;
 }
 
@@ -199,6 +246,7 @@ void GuidePanel::refresh() {
   stop_->setEnabled(running);
   followRobot_->setEnabled(!running);
   realFoam_->setEnabled(!running);
+  registerFoam_->setEnabled(hasScenario_ && !running);
   pause_->setText(session_ && session_->state() == io::GuidanceState::paused ? tr("Resume") : tr("Pause"));
   if (!hasScenario_) {
     status_->setText(tr("Plan a path first (Plan step)."));

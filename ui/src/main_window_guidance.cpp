@@ -108,6 +108,7 @@ void MainWindow::createGuidance() {
   connect(guidePanel_, &GuidePanel::failed, this, &MainWindow::showError);
   // Before each session: the tracker the robot panel holds then, if any (the check keeps it alive).
   connect(guidePanel_, &GuidePanel::aboutToStart, this, &MainWindow::updateTrackingCheck);
+  connect(guidePanel_, &GuidePanel::aboutToRegister, this, &MainWindow::updateTrackingCheck);
   connect(guidePanel_, &GuidePanel::started, this, [this] {
     robotPanel_->setLinkLocked(true);  // the session's worker sends to this link until it ends
     clearError();

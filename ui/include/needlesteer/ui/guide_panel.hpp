@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "needlesteer/io/foam_registration.hpp"
 #include "needlesteer/io/guidance_session.hpp"
 
 class QCheckBox;
@@ -42,6 +43,12 @@ class GuidePanel : public QWidget {
   // Used only when "Real foam" is ticked; polled on the session's worker thread.
   void setMarkerSource(std::function<std::optional<std::vector<engine::Vec3>>()> source) { markerSource_ = std::move(source); }
   QCheckBox* realFoamBox() const { return realFoam_; }
+  // The real foam's registration (io/foam_registration.hpp): the markers the source gives now, fitted
+  // onto the model's at rest. A real foam is guided only once registered: its markers then reach the
+  // controller in the model's frame, and the robot's poses go through robotFromModel · trackerFromModel.
+  const std::optional<io::FoamRegistration>& foamRegistration() const { return foamRegistration_; }
+  QPushButton* registerFoamButton() const { return registerFoam_; }
+  QLabel* foamRegistrationLabel() const { return foamLabel_; }
   // Where recordings go (default: the application's data folder, recordings/).
   void setRecordingFolder(const QString& folder) { recordingFolder_ = folder; }
   QString recordingFolder() const { return recordingFolder_; }
@@ -58,6 +65,7 @@ class GuidePanel : public QWidget {
 
  public slots:
   bool startSession();
+  bool registerFoam();
   void togglePause();
   void stopSession();
   // Stops the session at once (and STOP to the robot through the session); safe in any state.
@@ -67,6 +75,8 @@ class GuidePanel : public QWidget {
   void frameReady(const io::GuidanceFrame& frame);
   // Just before a session starts (direct connections: the last moment to set its tracking check).
   void aboutToStart();
+  // Before the foam's registration reads the markers (direct connections: set the marker source).
+  void aboutToRegister();
   void started();
   // The session ended: its status ("reached", "cancelled", ...) and the recording's path.
   void finished(const QString& status, const QString& recording);
@@ -85,6 +95,8 @@ class GuidePanel : public QWidget {
   std::function<bool()> trackingFresh_;
   std::function<std::optional<std::vector<engine::Vec3>>()> markerSource_;
   Eigen::Isometry3d robotFromModel_ = Eigen::Isometry3d::Identity();
+  std::optional<io::FoamRegistration> foamRegistration_;
+  std::vector<engine::Vec3> registeredModel_;  // the model's markers it was made for
   QString recordingFolder_;
   QString lastRecording_;
   std::unique_ptr<io::GuidanceSession> session_;
@@ -99,6 +111,8 @@ class GuidePanel : public QWidget {
   QPushButton *start_ = nullptr, *pause_ = nullptr, *stop_ = nullptr;
   QCheckBox* followRobot_ = nullptr;
   QCheckBox* realFoam_ = nullptr;
+  QPushButton* registerFoam_ = nullptr;
+  QLabel* foamLabel_ = nullptr;
   QLabel *status_ = nullptr, *readout_ = nullptr, *recordingLabel_ = nullptr;
 };
 

@@ -1,0 +1,47 @@
+#include "needlesteer/io/foam_registration.hpp"
+
+#include <cstdio>
+
+#include "needlesteer/engine/scene.hpp"
+#include "needlesteer/io/hand_eye_calibration.hpp"
+#include "needlesteer/io/robot_sim_server.hpp"
+
+namespace needlesteer::io {
+
+engine::Result<FoamRegistration> registerFoam(const std::vector<engine::Vec3>& tracker,
+                                              const std::vector<engine::Vec3>& model, double maxResidual) {
+  auto fit = calibrateHandEye(tracker, model);  // source (tracker) → target (model)
+  if (!fit) {
+    const std::string prefix = "hand-eye calibration: ";
+    const std::string why = fit.error().rfind(prefix, 0) == 0 ? fit.error().substr(prefix.size()) : fit.error();
+    return engine::Error{"foam registration: " + why};
+  }
+  FoamRegistration r;
+  r.modelFromTracker = fit->robotToImage;
+  r.residuals = fit->residuals;
+  r.rms = fit->rms;
+  r.max = fit->max;
+  r.worst = fit->worst;
+  if (!(r.max <= maxResidual)) {
+    char text[240];
+    std::snprintf(text, sizeof text,
+                  "foam registration refused: marker %s is %.2f mm off after the best rigid fit (limit %.1f mm, "
+                  "RMS %.2f mm): is it covered, moved or named wrong?",
+                  tissueMarkerName(static_cast<std::size_t>(r.worst)).c_str(), r.max * 1e3, maxResidual * 1e3,
+                  r.rms * 1e3);
+    return engine::Error{text};
+  }
+  return r;
+}
+
+std::vector<engine::Vec3> restMarkers(const engine::ModelParameters& controller) {
+  const engine::SceneDescription d = engine::sceneDescription(controller);
+  Eigen::Matrix3Xd rest(3, static_cast<Eigen::Index>(d.mesh.nodes.size()));
+  for (std::size_t i = 0; i < d.mesh.nodes.size(); ++i) rest.col(static_cast<Eigen::Index>(i)) = d.mesh.nodes[i];
+  std::vector<engine::Vec3> out;
+  out.reserve(d.markers.size());
+  for (const auto& m : d.markers) out.push_back(m.position(rest));
+  return out;
+}
+
+}  // namespace needlesteer::io
