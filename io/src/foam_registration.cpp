@@ -34,6 +34,19 @@ engine::Result<FoamRegistration> registerFoam(const std::vector<engine::Vec3>& t
   return r;
 }
 
+MarkerSource markersInModel(MarkerSource trackerMarkers, const Eigen::Isometry3d& modelFromTracker) {
+  return [source = std::move(trackerMarkers), modelFromTracker]() -> std::optional<std::vector<engine::Vec3>> {
+    auto seen = source ? source() : std::nullopt;
+    if (seen)
+      for (engine::Vec3& p : *seen) p = modelFromTracker * p;
+    return seen;
+  };
+}
+
+Eigen::Isometry3d robotFromModel(const Eigen::Isometry3d& robotFromTracker, const Eigen::Isometry3d& modelFromTracker) {
+  return robotFromTracker * modelFromTracker.inverse();
+}
+
 std::vector<engine::Vec3> restMarkers(const engine::ModelParameters& controller) {
   const engine::SceneDescription d = engine::sceneDescription(controller);
   Eigen::Matrix3Xd rest(3, static_cast<Eigen::Index>(d.mesh.nodes.size()));

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "robot_test_support.hpp"
+#include "needlesteer/io/foam_registration.hpp"
 #include "needlesteer/io/guidance_session.hpp"
 #include "needlesteer/io/recording_reader.hpp"
 #include "needlesteer/io/robot_igtl_link.hpp"
@@ -260,12 +261,16 @@ namespace {
 // markers that a tracker reads from the simulated robot's own plant (another simulation, in the robot's
 // process side), and the robot pushes that plant's needle. The plant's tip must follow the paper's curve
 // y = 30 mm + 10 mm (x / 80 mm)² (its foam is held at its markers: the curve barely deforms).
-TEST(GuidanceSession, ARealFoamSeenByTheTrackerIsFollowedThroughTheNetwork) {
+// The tracker sees the foam in its own frame (trackerFromRobot; the plant's frame is the robot's and
+// the model's): the foam is registered to it first (io::registerFoam), and the robot ← tracker
+// transform is the one a hand–eye calibration would find, the simulated tracker's own.
+void realFoamThroughTheNetwork(const Eigen::Isometry3d& trackerFromRobot) {
   GuidanceOptions o;
   o.scenario = engine::paperScenario();
   o.scenario.maxCommands = 1500;
   RobotSimOptions sim;
   sim.plant = o.scenario.plant;  // starts at its needle base; its frame is the model's
+  sim.trackerFromRobot = trackerFromRobot;
   auto robot = SimulatedRobotLink::create(sim);
   ASSERT_TRUE(robot) << robot.error();
   RobotLink& link = **robot;
@@ -275,7 +280,7 @@ TEST(GuidanceSession, ARealFoamSeenByTheTrackerIsFollowedThroughTheNetwork) {
   ASSERT_TRUE(tracker) << tracker.error();
   std::shared_ptr<const TrackerReceiver> t = std::move(tracker).value();
   const std::size_t count = engine::sceneDescription(o.scenario.controller).markers.size();
-  o.externalMarkers = [t, count]() -> std::optional<std::vector<engine::Vec3>> {
+  const MarkerSource inTracker = [t, count]() -> std::optional<std::vector<engine::Vec3>> {
     if (t->health().stale) return std::nullopt;
     std::vector<engine::Vec3> m;
     for (std::size_t i = 0; i < count; ++i) {
@@ -285,6 +290,14 @@ TEST(GuidanceSession, ARealFoamSeenByTheTrackerIsFollowedThroughTheNetwork) {
     }
     return m;
   };
+  std::optional<std::vector<engine::Vec3>> atRest;
+  ASSERT_TRUE(test::waitFor([&] { return (atRest = inTracker()).has_value(); }, 5000ms));
+  auto registration = registerFoam(*atRest, restMarkers(o.scenario.controller));
+  ASSERT_TRUE(registration) << registration.error();
+  // The fit is the tracker's frame undone, to the wire's float32 millimetres.
+  EXPECT_TRUE((registration->modelFromTracker * trackerFromRobot).isApprox(Eigen::Isometry3d::Identity(), 1e-5));
+  o.externalMarkers = markersInModel(inTracker, registration->modelFromTracker);
+  o.robotFromModel = robotFromModel(trackerFromRobot.inverse(), registration->modelFromTracker);
   ASSERT_TRUE(test::bringToInserting(link));
   o.robot = &link;
   auto s = GuidanceSession::start(o);
@@ -309,6 +322,19 @@ TEST(GuidanceSession, ARealFoamSeenByTheTrackerIsFollowedThroughTheNetwork) {
   EXPECT_GT(deepest, 75.0);
   EXPECT_LT(worst, 1.2);  // the paper's maximum tip error
   EXPECT_EQ((*robot)->robot().plantFailures(), 0u);
+}
+
+TEST(GuidanceSession, ARealFoamSeenByTheTrackerIsFollowedThroughTheNetwork) {
+  realFoamThroughTheNetwork(Eigen::Isometry3d::Identity());
+}
+
+// The same with a tracker a metre away, turned by 2.1 rad: the registration and the hand–eye
+// transform must put markers and poses back in the model's and the robot's frames.
+TEST(GuidanceSession, ARealFoamInTheTrackersOwnFrameIsRegisteredAndFollowed) {
+  Eigen::Isometry3d trackerFromRobot = Eigen::Isometry3d::Identity();
+  trackerFromRobot.linear() = Eigen::AngleAxisd(2.1, engine::Vec3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  trackerFromRobot.translation() = engine::Vec3(0.412, -0.275, 1.130);
+  realFoamThroughTheNetwork(trackerFromRobot);
 }
 
 }  // namespace

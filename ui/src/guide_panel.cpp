@@ -119,14 +119,8 @@ bool GuidePanel::startSession() {
       return false;
     }
     // The markers into the model's frame; the robot's poses from it through the tracker's.
-    const Eigen::Isometry3d modelFromTracker = foamRegistration_->modelFromTracker;
-    o.externalMarkers = [source = markerSource_, modelFromTracker]() -> std::optional<std::vector<engine::Vec3>> {
-      auto seen = source();
-      if (seen)
-        for (engine::Vec3& p : *seen) p = modelFromTracker * p;
-      return seen;
-    };
-    o.robotFromModel = robotFromModel_ * modelFromTracker.inverse();
+    o.externalMarkers = io::markersInModel(markerSource_, foamRegistration_->modelFromTracker);
+    o.robotFromModel = io::robotFromModel(robotFromModel_, foamRegistration_->modelFromTracker);
   }
   auto s = io::GuidanceSession::start(std::move(o));
   if (!s) {

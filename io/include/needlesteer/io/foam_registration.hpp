@@ -6,6 +6,8 @@
 // the registration, naming the marker: a covered, moved or mislabelled marker must not bend the
 // model's frame. Needed before a real foam is guided: the tracker's frame is not the model's.
 #include <Eigen/Geometry>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "needlesteer/engine/closed_loop.hpp"
@@ -26,6 +28,13 @@ struct FoamRegistration {
 engine::Result<FoamRegistration> registerFoam(const std::vector<engine::Vec3>& tracker,
                                               const std::vector<engine::Vec3>& model,
                                               double maxResidual = kFoamRegistrationLimit);
+
+// A real foam's guidance in the model's frame (GuidanceOptions::externalMarkers, robotFromModel):
+// the tracker's markers taken through modelFromTracker, and the robot's poses from the model's frame
+// through the tracker's (robotFromTracker: the hand–eye calibration's robot ← tracker).
+using MarkerSource = std::function<std::optional<std::vector<engine::Vec3>>()>;
+MarkerSource markersInModel(MarkerSource trackerMarkers, const Eigen::Isometry3d& modelFromTracker);
+Eigen::Isometry3d robotFromModel(const Eigen::Isometry3d& robotFromTracker, const Eigen::Isometry3d& modelFromTracker);
 
 // The model's markers at rest: the observation points of the controller's scene
 // (engine::sceneDescription), model frame [m], in the order the tracker names them M0, M1, ….
