@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <locale>
+#include <string_view>
 #include <tuple>
 
 #include "recording_sqlite.hpp"
@@ -158,7 +159,8 @@ engine::Status RecordingReader::load() {
   return {};
 }
 
-engine::Status RecordingReader::fill(RecordingSamples& out, double from, double to, int latestOnly) const {
+engine::Status RecordingReader::fill(RecordingSamples& out, double from, double to, int latestOnly,
+                                     unsigned kinds) const {
   const bool latest = latestOnly != 0;
   const std::string name = "recording '" + path_ + "'";
   auto failed = [&](const char* table) {
@@ -166,6 +168,12 @@ engine::Status RecordingReader::fill(RecordingSamples& out, double from, double 
                              sqlite3_errmsg(db_));
   };
   auto query = [&](const std::string& sql, const char* table, auto&& row) -> engine::Status {
+    static const std::pair<const char*, unsigned> kindOf[] = {
+        {"robot_commands", kCommands},       {"robot_poses", kPoses},   {"observations", kObservations},
+        {"controller_states", kControllerStates}, {"simulation_states", kSimulationStates},
+        {"events", kEvents},                 {"video_frames", kFrames}};
+    for (const auto& [t, k] : kindOf)
+      if (std::string_view(t) == table && !(kinds & k)) return {};  // not asked for
     Statement s(db_, sql.c_str());
     if (!s.ok()) return failed(table);
     if (!latest) s.bind(1, from);
@@ -301,9 +309,9 @@ engine::Status RecordingReader::fill(RecordingSamples& out, double from, double 
                });
 }
 
-engine::Result<RecordingSamples> RecordingReader::samples(double from, double to) const {
+engine::Result<RecordingSamples> RecordingReader::samples(double from, double to, unsigned kinds) const {
   RecordingSamples out;
-  if (auto s = fill(out, from, to, 0); !s) return engine::makeError(s.error());
+  if (auto s = fill(out, from, to, 0, kinds); !s) return engine::makeError(s.error());
   return out;
 }
 

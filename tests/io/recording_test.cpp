@@ -208,6 +208,22 @@ TEST(Recording, EverySampleKindRoundTrips) {
   ASSERT_TRUE(before);
   EXPECT_FALSE(before->command || before->controllerState || before->frame);
 
+  // Only the kinds asked for are read: the controller states as in the full read, nothing else.
+  auto states = reader->samples(-RecordingReader::kAll, RecordingReader::kAll, kControllerStates);
+  ASSERT_TRUE(states) << states.error();
+  ASSERT_EQ(states->controllerStates.size(), all->controllerStates.size());
+  for (std::size_t i = 0; i < states->controllerStates.size(); ++i) {
+    EXPECT_EQ(states->controllerStates[i].time, all->controllerStates[i].time);
+    EXPECT_EQ(states->controllerStates[i].tipError, all->controllerStates[i].tipError);
+  }
+  EXPECT_TRUE(states->commands.empty() && states->poses.empty() && states->observations.empty() &&
+              states->simulationStates.empty() && states->events.empty() && states->frames.empty());
+  auto framesAndEvents = reader->samples(-RecordingReader::kAll, RecordingReader::kAll, kFrames | kEvents);
+  ASSERT_TRUE(framesAndEvents);
+  EXPECT_EQ(framesAndEvents->frames.size(), 2u);
+  EXPECT_EQ(framesAndEvents->events.size(), 3u);
+  EXPECT_TRUE(framesAndEvents->controllerStates.empty());
+
   auto summary = reader->summary();
   ASSERT_TRUE(summary) << summary.error();
   EXPECT_EQ(summary->commands, 2u);

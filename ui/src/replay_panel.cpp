@@ -277,7 +277,8 @@ bool ReplayPanel::openRecording(const QString& path) {
     from = **next;
     const double to = from + kPlotSpan;
     const bool last = !(to <= summary->duration);
-    auto span = timeline->reader().samples(from, last ? io::RecordingReader::kAll : to);
+    // Only the controller states: the video frames' JPEG and the simulation states are not read here.
+    auto span = timeline->reader().samples(from, last ? io::RecordingReader::kAll : to, io::kControllerStates);
     if (!span) {
       showError(tr("Cannot read the recording: %1").arg(qs(span.error())));
       return false;

@@ -53,6 +53,19 @@ struct RecordingSnapshot {
   std::optional<VideoFrameRecord> frame;  // of any camera
 };
 
+// Which tables samples() reads (a bitmask): a caller that needs only some of them, such as the Replay
+// plot (controller states), does not read the others' rows (video frames' JPEG above all).
+enum SampleKinds : unsigned {
+  kCommands = 1u << 0,
+  kPoses = 1u << 1,
+  kObservations = 1u << 2,
+  kControllerStates = 1u << 3,
+  kSimulationStates = 1u << 4,
+  kEvents = 1u << 5,
+  kFrames = 1u << 6,
+  kAllKinds = (1u << 7) - 1,
+};
+
 class RecordingReader {
  public:
   // Errors name the file: missing, not an SQLite file, not a NeedleSteer recording, a newer schema,
@@ -68,7 +81,7 @@ class RecordingReader {
 
   engine::Result<RecordingSummary> summary() const;
   static constexpr double kAll = std::numeric_limits<double>::infinity();
-  engine::Result<RecordingSamples> samples(double from = -kAll, double to = kAll) const;
+  engine::Result<RecordingSamples> samples(double from = -kAll, double to = kAll, unsigned kinds = kAllKinds) const;
   engine::Result<RecordingSnapshot> snapshot(double time) const;
   // The time of the first sample of any kind at or after `time` / the last one before it, if any.
   engine::Result<std::optional<double>> firstTimeFrom(double time) const;
@@ -81,7 +94,7 @@ class RecordingReader {
  private:
   RecordingReader(std::string path, sqlite3* db);
   engine::Status load();
-  engine::Status fill(RecordingSamples& out, double from, double to, int latestOnly) const;
+  engine::Status fill(RecordingSamples& out, double from, double to, int latestOnly, unsigned kinds = kAllKinds) const;
 
   std::string path_;
   sqlite3* db_ = nullptr;
