@@ -8,6 +8,8 @@
 #include <QLabel>
 #include <QCheckBox>
 #include <QPushButton>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QStatusBar>
 #include <QTableWidget>
 #include <QSignalSpy>
@@ -344,6 +346,33 @@ class GuideStepTest : public QObject {
     QVERIFY(startRobot(w.robotPanel()));
     QTest::mouseClick(w.emergencyStopButton(), Qt::LeftButton);
     QVERIFY(QTest::qWaitFor([&] { return simulated->robot().phase() == "EMERGENCY"; }, 2000));
+  }
+
+  // The Guide step's controls are all in view without scrolling sideways: Stop and the robot's
+  // buttons lie inside the left column's viewport, at the window's default size.
+  void guideControlsNeedNoSidewaysScrolling() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.openDemoCase();
+    w.waitForIdle();
+    QVERIFY(w.goToStep(Step::Guide));
+    QTest::qWait(50);
+    auto* scroll = w.findChild<QScrollArea*>(QStringLiteral("guidePage"));
+    QVERIFY(scroll != nullptr);
+    QCOMPARE(scroll->horizontalScrollBar()->maximum(), 0);
+    QWidget* viewport = scroll->viewport();
+    for (QWidget* b : std::initializer_list<QWidget*>{w.guidePanel()->startButton(), w.guidePanel()->pauseButton(),
+                                                      w.guidePanel()->stopButton(), w.guidePanel()->registerFoamButton()}) {
+      const QRect r(b->mapTo(viewport, QPoint(0, 0)), b->size());
+      QVERIFY2(r.left() >= 0 && r.right() < viewport->width(),
+               qPrintable(QStringLiteral("%1 at x %2..%3, viewport width %4")
+                              .arg(qobject_cast<QPushButton*>(b)->text())
+                              .arg(r.left())
+                              .arg(r.right())
+                              .arg(viewport->width())));
+    }
+    w.grab().save(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR "/guide_step_layout.png"));
   }
 
  private:

@@ -2,6 +2,7 @@
 // two cameras and the live plots in the view area, the live state in the 3D view, and the emergency stop.
 #include <QLabel>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QStatusBar>
 #include <QVBoxLayout>
 #include <QGridLayout>
@@ -95,6 +96,11 @@ void MainWindow::createGuidance() {
   layout->addWidget(robotPanel_);
   layout->addStretch(1);
   scroll->setWidget(page);
+  // Never scrolled sideways: the column is as wide as the panels need, so Stop and the robot's
+  // buttons are always in view (the list of steps and the other pages share that width).
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  scroll->setMinimumWidth(page->minimumSizeHint().width() + scroll->verticalScrollBar()->sizeHint().width());
+  scroll->setObjectName(QStringLiteral("guidePage"));
   panels_->addWidget(scroll);
   auto* replayScroll = new QScrollArea(panels_);  // the panel is taller than a laptop's screen allows
   replayScroll->setWidgetResizable(true);
