@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <thread>
 
 #include "robot_test_support.hpp"
 #include "needlesteer/io/foam_registration.hpp"
@@ -276,6 +277,9 @@ void realFoamThroughTheNetwork(const Eigen::Isometry3d& trackerFromRobot) {
   RobotLink& link = **robot;
   TrackerConfig tc;
   tc.port = (*robot)->robot().port();
+  // This test is about following, not staleness (StaleTrackingPausesAndStopEndsIt): on a machine
+  // loaded by other tests one simulated plant step can outlast the default 0.2 s.
+  tc.staleAfter = 1.0;
   auto tracker = TrackerReceiver::start(tc);
   ASSERT_TRUE(tracker) << tracker.error();
   std::shared_ptr<const TrackerReceiver> t = std::move(tracker).value();
@@ -314,6 +318,18 @@ void realFoamThroughTheNetwork(const Eigen::Isometry3d& trackerFromRobot) {
   }, 120s)) << "state " << static_cast<int>((*s)->state()) << ": " << (*s)->reason() << "; plant failures "
              << (*robot)->robot().plantFailures() << " (" << (*robot)->robot().plantError() << "), tracking age "
              << t->health().age << " s";
+  // The plant may still be catching up with the robot's last poses on a loaded machine: until its tip
+  // stands still (bounded), it is checked the same way.
+  engine::Vec3 last = engine::Vec3::Constant(1e9);  // far from any tip
+  for (int i = 0; i < 100; ++i) {
+    const auto tip = (*robot)->robot().plantTip();
+    if (!tip) break;
+    worst = std::max(worst, std::abs(tip->y() * 1e3 - (30.0 + 10.0 * (tip->x() / 0.080) * (tip->x() / 0.080))));
+    deepest = std::max(deepest, tip->x() * 1e3);
+    if ((*tip - last).norm() < 1e-7) break;
+    last = *tip;
+    std::this_thread::sleep_for(50ms);
+  }
   const auto& r = (*s)->result();
   ASSERT_TRUE(r && r->ok()) << (r ? r->error() : "no result");
   std::printf("real-foam loop: %s after %d commands, plant tip to %.1f mm, off the curve by %.3f mm at most "
