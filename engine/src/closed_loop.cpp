@@ -19,12 +19,6 @@ namespace needlesteer::engine {
 
 namespace {
 
-Eigen::Matrix3Xd restPositions(const TetMesh& mesh) {
-  Eigen::Matrix3Xd x(3, mesh.nodeCount());
-  for (int i = 0; i < mesh.nodeCount(); ++i) x.col(i) = mesh.nodes[static_cast<size_t>(i)];
-  return x;
-}
-
 Error badValue(const std::string& key, const std::string& value, const std::string& why) {
   return makeError("scenario key '" + key + "': " + why + ", got '" + value + "'");
 }
@@ -309,10 +303,10 @@ struct Loop {
   Status create(JacobianSpace space) {
     plantDesc = sceneDescription(scenario.plant);
     const SceneDescription ctlDesc = sceneDescription(scenario.controller);
-    auto pt = Trajectory::embed(scenario.trajectory, plantDesc.mesh.tets, restPositions(plantDesc.mesh));
+    auto pt = Trajectory::embed(scenario.trajectory, plantDesc.mesh.tets, plantDesc.mesh.restPositions());
     if (!pt) return makeError("plant trajectory: " + pt.error());
     plantTraj = std::move(*pt);
-    auto ct = Trajectory::embed(scenario.trajectory, ctlDesc.mesh.tets, restPositions(ctlDesc.mesh));
+    auto ct = Trajectory::embed(scenario.trajectory, ctlDesc.mesh.tets, ctlDesc.mesh.restPositions());
     if (!ct) return makeError("controller trajectory: " + ct.error());
     auto p = Scene::create(plantDesc);
     if (!p) return makeError("plant: " + p.error());

@@ -19,6 +19,12 @@ std::string describeTet(int e, const std::array<int, 4>& t) {
 
 }  // namespace
 
+Eigen::Matrix3Xd TetMesh::restPositions() const {
+  Eigen::Matrix3Xd x(3, nodeCount());
+  for (int i = 0; i < nodeCount(); ++i) x.col(i) = nodes[static_cast<size_t>(i)];
+  return x;
+}
+
 double TetMesh::signedVolume(int tet) const {
   const auto& t = tets[static_cast<size_t>(tet)];
   const Vec3& a = nodes[static_cast<size_t>(t[0])];

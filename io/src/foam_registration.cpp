@@ -5,6 +5,7 @@
 #include "needlesteer/engine/scene.hpp"
 #include "needlesteer/io/hand_eye_calibration.hpp"
 #include "needlesteer/io/robot_sim_server.hpp"
+#include "needlesteer/io/tracker_receiver.hpp"
 
 namespace needlesteer::io {
 
@@ -34,6 +35,20 @@ engine::Result<FoamRegistration> registerFoam(const std::vector<engine::Vec3>& t
   return r;
 }
 
+MarkerSource tissueMarkerSource(std::shared_ptr<const TrackerReceiver> tracker, std::size_t count) {
+  return [tracker = std::move(tracker), count]() -> std::optional<std::vector<engine::Vec3>> {
+    if (!tracker || tracker->health().stale) return std::nullopt;
+    std::vector<engine::Vec3> markers;
+    markers.reserve(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto seen = tracker->marker(tissueMarkerName(i));
+      if (!seen) return std::nullopt;
+      markers.push_back(seen->position);
+    }
+    return markers;
+  };
+}
+
 MarkerSource markersInModel(MarkerSource trackerMarkers, const Eigen::Isometry3d& modelFromTracker) {
   return [source = std::move(trackerMarkers), modelFromTracker]() -> std::optional<std::vector<engine::Vec3>> {
     auto seen = source ? source() : std::nullopt;
@@ -49,8 +64,7 @@ Eigen::Isometry3d robotFromModel(const Eigen::Isometry3d& robotFromTracker, cons
 
 std::vector<engine::Vec3> restMarkers(const engine::ModelParameters& controller) {
   const engine::SceneDescription d = engine::sceneDescription(controller);
-  Eigen::Matrix3Xd rest(3, static_cast<Eigen::Index>(d.mesh.nodes.size()));
-  for (std::size_t i = 0; i < d.mesh.nodes.size(); ++i) rest.col(static_cast<Eigen::Index>(i)) = d.mesh.nodes[i];
+  const Eigen::Matrix3Xd rest = d.mesh.restPositions();
   std::vector<engine::Vec3> out;
   out.reserve(d.markers.size());
   for (const auto& m : d.markers) out.push_back(m.position(rest));

@@ -236,8 +236,7 @@ engine::Result<engine::ClosedLoopReport> GuidanceSession::runWithExternalPlant()
   rep.space = options_.space;
   rep.loop = engine::LoopMode::threaded;
   const engine::SceneDescription desc = engine::sceneDescription(sc.controller);
-  Eigen::Matrix3Xd rest(3, static_cast<Eigen::Index>(desc.mesh.nodes.size()));
-  for (std::size_t i = 0; i < desc.mesh.nodes.size(); ++i) rest.col(static_cast<Eigen::Index>(i)) = desc.mesh.nodes[i];
+  const Eigen::Matrix3Xd rest = desc.mesh.restPositions();
   auto trajectory = engine::Trajectory::embed(sc.trajectory, desc.mesh.tets, rest);
   if (!trajectory) return engine::makeError("controller trajectory: " + trajectory.error());
   auto scene = engine::Scene::create(desc);

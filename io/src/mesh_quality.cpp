@@ -76,8 +76,7 @@ engine::Result<engine::TetMesh> boxTetMesh(const std::array<double, 3>& lo, cons
 MeshHandOver bindToMesh(const engine::TetMesh& mesh, const std::vector<std::array<double, 3>>& markersMm,
                         const std::vector<std::array<double, 3>>& centerlineMm) {
   MeshHandOver h;
-  Eigen::Matrix3Xd x(3, mesh.nodeCount());
-  for (int i = 0; i < mesh.nodeCount(); ++i) x.col(i) = mesh.nodes[static_cast<std::size_t>(i)];
+  const Eigen::Matrix3Xd x = mesh.restPositions();
   const auto surface = mesh.surfaceTriangles();
   for (const auto& m : markersMm) {
     if (auto sp = engine::closestSurfacePoint(surface, x, Vec3(m[0], m[1], m[2]) * kMmToM)) h.markers.push_back(*sp);

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <locale>
-#include <string_view>
 #include <tuple>
 
 #include "recording_sqlite.hpp"
@@ -167,13 +166,9 @@ engine::Status RecordingReader::fill(RecordingSamples& out, double from, double 
     return engine::makeError("cannot read " + std::string(table) + " of " + name + ": " +
                              sqlite3_errmsg(db_));
   };
-  auto query = [&](const std::string& sql, const char* table, auto&& row) -> engine::Status {
-    static const std::pair<const char*, unsigned> kindOf[] = {
-        {"robot_commands", kCommands},       {"robot_poses", kPoses},   {"observations", kObservations},
-        {"controller_states", kControllerStates}, {"simulation_states", kSimulationStates},
-        {"events", kEvents},                 {"video_frames", kFrames}};
-    for (const auto& [t, k] : kindOf)
-      if (std::string_view(t) == table && !(kinds & k)) return {};  // not asked for
+  // One table's rows in the range, if its kind was asked for.
+  auto query = [&](unsigned kind, const std::string& sql, const char* table, auto&& row) -> engine::Status {
+    if (!(kinds & kind)) return {};
     Statement s(db_, sql.c_str());
     if (!s.ok()) return failed(table);
     if (!latest) s.bind(1, from);
@@ -186,7 +181,8 @@ engine::Status RecordingReader::fill(RecordingSamples& out, double from, double 
     return {};
   };
   engine::Status s =
-      query(rangeSql("t, command, x, y, z, qw, qx, qy, qz, dx, dy, dz, rx, ry, rz", "robot_commands", latest),
+      query(kCommands,
+            rangeSql("t, command, x, y, z, qw, qx, qy, qz, dx, dy, dz, rx, ry, rz", "robot_commands", latest),
             "robot_commands", [&](const Statement& r) {
               RobotCommandSample c;
               c.time = r.real(0);
@@ -197,7 +193,7 @@ engine::Status RecordingReader::fill(RecordingSamples& out, double from, double 
               return engine::Status{};
             });
   if (!s) return s;
-  s = query(rangeSql("t, source, x, y, z, qw, qx, qy, qz", "robot_poses", latest), "robot_poses",
+  s = query(kPoses, rangeSql("t, source, x, y, z, qw, qx, qy, qz", "robot_poses", latest), "robot_poses",
             [&](const Statement& r) {
               out.poses.push_back({r.real(0), poseAt(r, 2), r.text(1)});
               return engine::Status{};
@@ -205,7 +201,7 @@ engine::Status RecordingReader::fill(RecordingSamples& out, double from, double 
   if (!s) return s;
   Statement markers(db_, "SELECT marker, x, y, z FROM observation_markers WHERE seq = ?1 ORDER BY marker");
   if (!markers.ok()) return failed("observation_markers");
-  s = query(rangeSql("t, seq, markers", "observations", latest), "observations",
+  s = query(kObservations, rangeSql("t, seq, markers", "observations", latest), "observations",
             [&](const Statement& r) -> engine::Status {
               ObservationSample o;
               o.time = r.real(0);
@@ -224,7 +220,7 @@ engine::Status RecordingReader::fill(RecordingSamples& out, double from, double 
               return {};
             });
   if (!s) return s;
-  s = query(rangeSql("t, command, status, c, e, j, dx, dy, dz, rx, ry, rz, tip_error, depth, seq",
+  s = query(kControllerStates, rangeSql("t, command, status, c, e, j, dx, dy, dz, rx, ry, rz, tip_error, depth, seq",
                      "controller_states", latest),
             "controller_states", [&](const Statement& r) -> engine::Status {
               ControllerStateSample c;
@@ -255,8 +251,8 @@ engine::Status RecordingReader::fill(RecordingSamples& out, double from, double 
             });
   if (!s) return s;
   s = query(
-      rangeSql("t, command, needle_nodes, needle, tissue_nodes, tissue, seq, encoding", "simulation_states",
-               latest),
+      kSimulationStates,
+      rangeSql("t, command, needle_nodes, needle, tissue_nodes, tissue, seq, encoding", "simulation_states", latest),
       "simulation_states", [&](const Statement& r) -> engine::Status {
         SimulationStateSample m;
         const std::string where = name + ": simulation state " + std::to_string(r.integer(6));
@@ -285,13 +281,13 @@ engine::Status RecordingReader::fill(RecordingSamples& out, double from, double 
       });
   if (!s) return s;
   if (!latest) {
-    s = query(rangeSql("t, kind, message", "events", false), "events", [&](const Statement& r) {
+    s = query(kEvents, rangeSql("t, kind, message", "events", false), "events", [&](const Statement& r) {
       out.events.push_back({r.real(0), r.text(1), r.text(2)});
       return engine::Status{};
     });
     if (!s) return s;
   }
-  return query(rangeSql("t, camera, frame_index, width, height, jpeg, video_path", "video_frames", latest),
+  return query(kFrames, rangeSql("t, camera, frame_index, width, height, jpeg, video_path", "video_frames", latest),
                "video_frames", [&](const Statement& r) {
                  VideoFrameRecord f;
                  f.time = r.real(0);

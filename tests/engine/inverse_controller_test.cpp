@@ -14,12 +14,6 @@ namespace ne = needlesteer::engine;
 
 namespace {
 
-Eigen::Matrix3Xd restPositions(const ne::TetMesh& mesh) {
-  Eigen::Matrix3Xd x(3, mesh.nodeCount());
-  for (int i = 0; i < mesh.nodeCount(); ++i) x.col(i) = mesh.nodes[static_cast<size_t>(i)];
-  return x;
-}
-
 ne::Mat3 skew(const ne::Vec3& v) {
   ne::Mat3 m;
   m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
@@ -39,7 +33,7 @@ double relativeDifference(const ne::Jacobian4x6& a, const ne::Jacobian4x6& b) { 
 
 TEST(Trajectory, EmbeddedLineFollowsARigidTranslationInClosedForm) {
   const auto mesh = ne::makeBoxTetMesh(ne::Vec3(0.12, 0.06, 0.01), {12, 3, 2});
-  const auto x0 = restPositions(mesh);
+  const auto x0 = mesh.restPositions();
   const auto pts = straightLine(0.001, 0.081, 5);
   auto t = ne::Trajectory::embed(pts, mesh.tets, x0);
   ASSERT_TRUE(t.ok()) << t.error();
@@ -64,7 +58,7 @@ TEST(Trajectory, PointOutsideTheMeshIsNamed) {
   const auto mesh = ne::makeBoxTetMesh(ne::Vec3(0.12, 0.06, 0.01), {4, 2, 1});
   auto pts = straightLine(0.001, 0.081, 4);
   pts[2].z() = 0.02;
-  auto t = ne::Trajectory::embed(pts, mesh.tets, restPositions(mesh));
+  auto t = ne::Trajectory::embed(pts, mesh.tets, mesh.restPositions());
   ASSERT_FALSE(t.ok());
   EXPECT_NE(t.error().find("point 2"), std::string::npos) << t.error();
   EXPECT_NE(t.error().find("outside"), std::string::npos) << t.error();
@@ -81,7 +75,7 @@ TEST(InverseJacobian, FreeNeedleGivesTheRigidBodyJacobianInClosedForm) {
   const auto mesh = d.mesh;
   auto scene = ne::Scene::create(d);
   ASSERT_TRUE(scene.ok()) << scene.error();
-  auto traj = ne::Trajectory::embed(straightLine(0.001, 0.081, 3), mesh.tets, restPositions(mesh));
+  auto traj = ne::Trajectory::embed(straightLine(0.001, 0.081, 3), mesh.tets, mesh.restPositions());
   ASSERT_TRUE(traj.ok());
   ne::InverseControllerSettings set;
   set.keepMotionReference = true;
@@ -110,7 +104,7 @@ TEST(InverseJacobian, ConstraintSpaceMatchesMotionSpaceOnTheInsertedPaperScene) 
   auto scene = ne::makeInsertedPaperScene(ne::TissueSolverMode::warped);
   ASSERT_TRUE(scene.ok()) << scene.error();
   const auto d = ne::paperSceneDescription();
-  auto traj = ne::Trajectory::embed({{0.001, 0.03, 0.005}, {0.1, 0.03, 0.005}}, d.mesh.tets, restPositions(d.mesh));
+  auto traj = ne::Trajectory::embed({{0.001, 0.03, 0.005}, {0.1, 0.03, 0.005}}, d.mesh.tets, d.mesh.restPositions());
   ASSERT_TRUE(traj.ok()) << traj.error();
   ne::InverseControllerSettings set;
   set.keepMotionReference = true;
@@ -150,7 +144,7 @@ LoopResult runStraightLine(double mu_n, double dy, int maxCommands) {
   auto d = ne::paperSceneDescription();
   d.tissueSolver = ne::TissueSolverMode::warped;
   d.insertion.axialResistance = mu_n;
-  const auto x0 = restPositions(d.mesh);
+  const auto x0 = d.mesh.restPositions();
   const auto tets = d.mesh.tets;
   std::vector<ne::Vec3> observed;
   for (const auto& m : d.markers) observed.push_back(m.position(x0));
@@ -220,7 +214,7 @@ TEST(InverseController, RejectsBadSettings) {
   const auto mesh = d.mesh;
   auto scene = ne::Scene::create(d);
   ASSERT_TRUE(scene.ok());
-  auto traj = ne::Trajectory::embed(straightLine(0.001, 0.081, 2), mesh.tets, restPositions(mesh));
+  auto traj = ne::Trajectory::embed(straightLine(0.001, 0.081, 2), mesh.tets, mesh.restPositions());
   ASSERT_TRUE(traj.ok());
   ne::InverseControllerSettings s;
   s.eta = 2;

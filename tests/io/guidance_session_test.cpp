@@ -284,16 +284,7 @@ void realFoamThroughTheNetwork(const Eigen::Isometry3d& trackerFromRobot) {
   ASSERT_TRUE(tracker) << tracker.error();
   std::shared_ptr<const TrackerReceiver> t = std::move(tracker).value();
   const std::size_t count = engine::sceneDescription(o.scenario.controller).markers.size();
-  const MarkerSource inTracker = [t, count]() -> std::optional<std::vector<engine::Vec3>> {
-    if (t->health().stale) return std::nullopt;
-    std::vector<engine::Vec3> m;
-    for (std::size_t i = 0; i < count; ++i) {
-      const auto seen = t->marker(tissueMarkerName(i));
-      if (!seen) return std::nullopt;
-      m.push_back(seen->position);
-    }
-    return m;
-  };
+  const MarkerSource inTracker = tissueMarkerSource(t, count);
   std::optional<std::vector<engine::Vec3>> atRest;
   ASSERT_TRUE(test::waitFor([&] { return (atRest = inTracker()).has_value(); }, 5000ms));
   auto registration = registerFoam(*atRest, restMarkers(o.scenario.controller));

@@ -63,6 +63,15 @@ int pathPixels(const QImage& img) {
   return n;
 }
 
+// Shows the window, opens the demo case (planned along its thread) and goes to its Guide step.
+bool openDemoAtGuide(MainWindow& w) {
+  w.show();
+  if (!QTest::qWaitForWindowExposed(&w)) return false;
+  w.openDemoCase();
+  w.waitForIdle();
+  return w.goToStep(Step::Guide);
+}
+
 // Connects, initialises and starts the robot behind the robot panel.
 bool startRobot(ui::RobotPanel* panel) {
   for (auto [action, state] : {std::pair{io::RobotAction::connect, io::RobotState::connected},
@@ -234,11 +243,7 @@ class GuideStepTest : public QObject {
   // A real foam: the simulated robot's own plant, seen through the tracker; the session simulates none.
   void realFoamSeenByTheTracker() {
     MainWindow w;
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    w.openDemoCase();
-    w.waitForIdle();
-    QVERIFY(w.goToStep(Step::Guide));
+    QVERIFY(openDemoAtGuide(w));
     QVERIFY(w.robotPanel()->useSimulatedRobot());
     auto* simulated = dynamic_cast<io::SimulatedRobotLink*>(w.robotPanel()->link());
     QVERIFY(simulated != nullptr);
@@ -317,11 +322,7 @@ class GuideStepTest : public QObject {
   // A tracker whose data never arrives pauses the insertion before anything moves.
   void staleTrackingPausesTheInsertion() {
     MainWindow w;
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    w.openDemoCase();
-    w.waitForIdle();
-    QVERIFY(w.goToStep(Step::Guide));
+    QVERIFY(openDemoAtGuide(w));
     auto silent = io::IgtlListener::listen(0);  // accepts the connection, never sends
     QVERIFY(silent);
     QVERIFY(w.robotPanel()->connectTracker((*silent)->port()));
@@ -352,11 +353,7 @@ class GuideStepTest : public QObject {
   // buttons lie inside the left column's viewport, at the window's default size.
   void guideControlsNeedNoSidewaysScrolling() {
     MainWindow w;
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    w.openDemoCase();
-    w.waitForIdle();
-    QVERIFY(w.goToStep(Step::Guide));
+    QVERIFY(openDemoAtGuide(w));
     QTest::qWait(50);
     auto* scroll = w.findChild<QScrollArea*>(QStringLiteral("guidePage"));
     QVERIFY(scroll != nullptr);

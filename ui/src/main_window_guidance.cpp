@@ -9,7 +9,7 @@
 #include <QStackedWidget>
 
 #include "needlesteer/io/case_scenario.hpp"
-#include "needlesteer/io/robot_sim_server.hpp"
+#include "needlesteer/io/foam_registration.hpp"
 #include "needlesteer/io/tracker_receiver.hpp"
 #include "needlesteer/ui/ar_camera_pane.hpp"
 #include "needlesteer/ui/ar_view.hpp"
@@ -63,11 +63,6 @@ ArOverlayScene overlayOf(const engine::TetMesh& rest, const Eigen::Matrix3Xd& x,
   return o;
 }
 
-Eigen::Matrix3Xd restOf(const engine::TetMesh& mesh) {
-  Eigen::Matrix3Xd x(3, static_cast<Eigen::Index>(mesh.nodes.size()));
-  for (std::size_t i = 0; i < mesh.nodes.size(); ++i) x.col(static_cast<Eigen::Index>(i)) = mesh.nodes[i];
-  return x;
-}
 
 }  // namespace
 
@@ -126,7 +121,8 @@ void MainWindow::createGuidance() {
   });
   // The session sends its commands to whatever link the robot panel holds now.
   connect(robotPanel_, &RobotPanel::stateChanged, this, [this] { guidePanel_->setRobotLink(robotPanel_->link()); });
-  // The hand–eye calibration registers the robot: the model's frame is the image (tracker) frame.
+  // The hand–eye calibration registers the robot to the tracker (for a real foam the Guide panel adds
+  // the foam's registration, tracker ← model; otherwise the tracker's frame is taken for the model's).
   connect(robotPanel_, &RobotPanel::handEyeCalibrated, this, [this](const Eigen::Isometry3d& robotToImage) {
     guidePanel_->setRobotFromModel(robotToImage.inverse());
     statusBar()->showMessage(tr("Hand–eye calibration applied: the next insertion sends its poses in the robot's frame."), 8000);
@@ -200,16 +196,7 @@ void MainWindow::updateTrackingCheck() {
   guidePanel_->setTrackingCheck([tracker] { return !tracker->health().stale; });
   // The real foam's markers, in the order of the model's (M0, M1, … as the tracker names them).
   const std::size_t count = engine::sceneDescription(engine::paperScenario().controller).markers.size();
-  guidePanel_->setMarkerSource([tracker, count]() -> std::optional<std::vector<engine::Vec3>> {
-    if (tracker->health().stale) return std::nullopt;
-    std::vector<engine::Vec3> markers;
-    for (std::size_t i = 0; i < count; ++i) {
-      const auto seen = tracker->marker(io::tissueMarkerName(i));
-      if (!seen) return std::nullopt;
-      markers.push_back(seen->position);
-    }
-    return markers;
-  });
+  guidePanel_->setMarkerSource(io::tissueMarkerSource(tracker, count));
 }
 
 void MainWindow::showGuidanceFrame(const io::GuidanceFrame& f) {
@@ -246,7 +233,7 @@ void MainWindow::showReplayState(const std::vector<Eigen::Vector3d>& needle, con
   for (double v : stress) r.scale = std::max(r.scale, v);
   // The desired path, deformed with the foam: the scenario's points moved with their elements.
   std::vector<engine::Vec3> path;
-  if (auto t = engine::Trajectory::embed(scenario.trajectory, r.mesh.tets, restOf(r.mesh)))
+  if (auto t = engine::Trajectory::embed(scenario.trajectory, r.mesh.tets, r.mesh.restPositions()))
     for (int j = 0; j < t->size(); ++j) path.push_back(t->vertex(j, x));
   const engine::Vec3 target = path.empty() ? engine::Vec3::Zero() : path.back();
   sceneView_->showLiveState(r.mesh, x, stress, r.scale, needle, path, target);

@@ -17,6 +17,8 @@ struct TetMesh {
   int nodeCount() const { return static_cast<int>(nodes.size()); }
   int tetCount() const { return static_cast<int>(tets.size()); }
   int region(int tet) const { return regions.empty() ? 0 : regions[static_cast<size_t>(tet)]; }
+  // The rest positions as a 3 × nodeCount() matrix, the layout the systems and embeddings use.
+  Eigen::Matrix3Xd restPositions() const;
 
   // Fails, naming the node or element, on: no element, non-finite coordinates, region list of the
   // wrong size or negative region, index out of range, repeated node, degenerate or inverted element.

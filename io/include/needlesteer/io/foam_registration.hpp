@@ -7,6 +7,7 @@
 // model's frame. Needed before a real foam is guided: the tracker's frame is not the model's.
 #include <Eigen/Geometry>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -33,6 +34,11 @@ engine::Result<FoamRegistration> registerFoam(const std::vector<engine::Vec3>& t
 // the tracker's markers taken through modelFromTracker, and the robot's poses from the model's frame
 // through the tracker's (robotFromTracker: the hand–eye calibration's robot ← tracker).
 using MarkerSource = std::function<std::optional<std::vector<engine::Vec3>>()>;
+class TrackerReceiver;
+// The foam's `count` markers as the tracker sees them now, named M0, M1, … (tissueMarkerName), in the
+// tracker's frame; nothing when the tracker is stale or one of them is missing. Thread-safe: it owns
+// its share of the receiver.
+MarkerSource tissueMarkerSource(std::shared_ptr<const TrackerReceiver> tracker, std::size_t count);
 MarkerSource markersInModel(MarkerSource trackerMarkers, const Eigen::Isometry3d& modelFromTracker);
 Eigen::Isometry3d robotFromModel(const Eigen::Isometry3d& robotFromTracker, const Eigen::Isometry3d& modelFromTracker);
 
