@@ -1,5 +1,7 @@
 #include "needlesteer/engine/corotational_tetra_force_field.hpp"
 
+#include "polar_rotations.hpp"
+
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cassert>
@@ -172,16 +174,37 @@ Mat3 CorotationalTetraForceField::localStress(const Element& el, const Positions
 void CorotationalTetraForceField::updateRotations(const Positions& x) {
   assert(x.cols() == nodeCount());
   invertedCount_ = 0;
-  for (auto& el : elements_) {
-    const Mat3 f = deformationGradient(el, x);
-    if (!f.allFinite()) continue;
-    if (f.determinant() <= 0.0) ++invertedCount_;
-    // polar(F) = R_prev polar(R_prev^T F) for any rotation R_prev: a warm start, same result.
-    Mat3 q;
-    if (newtonPolar(el.rotation.transpose() * f, q)) {
-      el.rotation = el.rotation * q;
-    } else {
-      el.rotation = svdRotation(f);
+  // Four elements at a time from their previous rotations (polar_rotations.hpp); an element that is
+  // inverted, or that the batch leaves unconverged, goes through the polar iteration, then the SVD.
+  const int n = elementCount();
+  for (int first = 0; first < n; first += 4) {
+    const int count = std::min(4, n - first);
+    Mat3 f[4], r[4];
+    bool near[4] = {false, false, false, false};
+    for (int k = 0; k < count; ++k) {
+      const Element& el = elements_[static_cast<size_t>(first + k)];
+      f[k] = deformationGradient(el, x);
+      r[k] = el.rotation;
+      near[k] = f[k].allFinite() && f[k].determinant() > 0.0;
+      if (!near[k]) f[k] = r[k];  // a lane that converges at once; its result is not used
+    }
+    const unsigned converged = polarRotationsNear(f, r, count);
+    for (int k = 0; k < count; ++k) {
+      Element& el = elements_[static_cast<size_t>(first + k)];
+      if (near[k] && (converged >> k & 1u)) {
+        el.rotation = r[k];
+        continue;
+      }
+      const Mat3 fe = near[k] ? f[k] : deformationGradient(el, x);
+      if (!fe.allFinite()) continue;
+      if (fe.determinant() <= 0.0) ++invertedCount_;
+      // polar(F) = R_prev polar(R_prev^T F) for any rotation R_prev: a warm start, same result.
+      Mat3 q;
+      if (newtonPolar(el.rotation.transpose() * fe, q)) {
+        el.rotation = el.rotation * q;
+      } else {
+        el.rotation = svdRotation(fe);
+      }
     }
   }
 }

@@ -199,6 +199,65 @@ TEST(TetForceField, RotationDoesNotDependOnNodeOrder) {
   }
 }
 
+// updateRotations() takes the elements four at a time from their previous rotations (see
+// polar_rotations.hpp), and an element the batch cannot take through the polar iteration or the SVD.
+// Whichever way: each rotation must be the polar factor F (FᵀF)^-1/2, computed here by an eigensolver.
+TEST(TetForceField, EveryElementGetsThePolarFactorStepAfterStep) {
+  // 30 elements (not a multiple of four): a 5 × 1 × 1 bar of 6-tet hexahedra.
+  const ne::TetMesh m = ne::makeBoxTetMesh(ne::Vec3(0.05, 0.01, 0.01), {5, 1, 1});
+  ASSERT_EQ(m.tetCount() % 4, 2);
+  Field ff = makeField(m, 1e4, 0.3);
+  const Eigen::Matrix3Xd rest = positionsOf(m);
+  auto expectPolar = [&](const Eigen::Matrix3Xd& x, int inverted) {
+    int checked = 0;
+    for (int e = 0; e < ff.elementCount(); ++e) {
+      ne::Mat3 ds, dm;
+      const auto& t = m.tets[static_cast<size_t>(e)];
+      for (int c = 0; c < 3; ++c) {
+        ds.col(c) = x.col(t[static_cast<size_t>(c + 1)]) - x.col(t[0]);
+        dm.col(c) = rest.col(t[static_cast<size_t>(c + 1)]) - rest.col(t[0]);
+      }
+      const ne::Mat3 f = ds * dm.inverse();
+      if (f.determinant() <= 0) continue;
+      const Eigen::SelfAdjointEigenSolver<ne::Mat3> eig(f.transpose() * f);
+      ASSERT_LT((ff.rotation(e) - f * eig.operatorInverseSqrt()).norm(), 1e-12) << "element " << e;
+      ++checked;
+    }
+    EXPECT_EQ(ff.invertedElementCount(), inverted);
+    EXPECT_EQ(checked, ff.elementCount() - inverted);
+  };
+  // A bar bent and twisted a little more at each of 40 steps (the warm-started case), stretched by up
+  // to 30 %, then turned by 1 rad at once (too far for the batch: the fallback must take over).
+  Eigen::Matrix3Xd x(3, m.nodeCount());
+  for (int step = 1; step <= 41; ++step) {
+    const double s = step <= 40 ? step / 40.0 : 1.0;
+    const ne::Mat3 turn = step <= 40 ? ne::Mat3::Identity() : ne::Mat3(Eigen::AngleAxisd(1.0, ne::Vec3(1, 2, -1).normalized()));
+    for (int n = 0; n < m.nodeCount(); ++n) {
+      const ne::Vec3 p = rest.col(n);
+      const ne::Vec3 bent = Eigen::AngleAxisd(8.0 * s * p.x(), ne::Vec3::UnitX()) *
+                            ne::Vec3((1.0 + 0.3 * s) * p.x(), p.y() - 0.005, p.z() - 0.005);
+      x.col(n) = turn * (bent + ne::Vec3(0, 0, 4.0 * s * p.x() * p.x()));
+    }
+    ff.updateRotations(x);
+    expectPolar(x, 0);
+  }
+  // One node pushed through its opposite faces: its elements invert (their rotation is the SVD's
+  // proper one and is not checked); their batch neighbours still get the polar factor.
+  Eigen::Matrix3Xd pushed = x;
+  pushed.col(0) += 3.0 * (x.col(1) - x.col(0)) + 3.0 * (x.col(m.nodeCount() - 1) - x.col(0));
+  ff.updateRotations(pushed);
+  int inverted = 0;
+  for (int e = 0; e < ff.elementCount(); ++e) {
+    ne::Mat3 ds;
+    const auto& t = m.tets[static_cast<size_t>(e)];
+    for (int c = 0; c < 3; ++c) ds.col(c) = pushed.col(t[static_cast<size_t>(c + 1)]) - pushed.col(t[0]);
+    if (ds.determinant() * m.signedVolume(e) <= 0) ++inverted;
+  }
+  ASSERT_GT(inverted, 0);
+  ASSERT_LT(inverted, ff.elementCount());
+  expectPolar(pushed, inverted);
+}
+
 TEST(TetForceField, ForceIsEquation4AndStiffnessIsItsFrozenRotationTangent) {
   const ne::TetMesh m = ne::makeBoxTetMesh(ne::Vec3(0.02, 0.02, 0.01), {2, 2, 1});
   Field ff = makeField(m, 5e3, 0.4);
