@@ -149,6 +149,29 @@ Eigen::Vector2d slideOnCone(const Eigen::Vector2d& e, const Eigen::Matrix2d& Q, 
   return Q * x * (bound / x.norm());
 }
 
+// What the sweep needs of a block: the inverse of its diagonal block Wbb (factorised by ldlt), and
+// for the three-row laws its trailing 2×2 block's inverse and eigen-decomposition.
+template <class Data, class Block>
+void fillBlockData(const Block& Wbb, const Eigen::LDLT<Eigen::MatrixXd>& ldlt, Data& d) {
+  const Index rows = Wbb.rows();
+  d.inverse.topLeftCorner(rows, rows) = ldlt.solve(Eigen::MatrixXd::Identity(rows, rows));
+  d.leadingInverse = 1.0 / Wbb(0, 0);
+  if (rows == 3) {
+    const Eigen::Matrix2d Wtt = Wbb.bottomRightCorner(2, 2);
+    d.trailingInverse = Wtt.inverse();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(Wtt);
+    d.tangentBasis = eigen.eigenvectors();
+    d.tangentCompliance = eigen.eigenvalues();
+  }
+}
+
+// x ← (L Lᵀ)⁻¹ x.
+template <class M>
+void solveLinear(const Eigen::MatrixXd& L, M& x) {
+  L.triangularView<Eigen::Lower>().solveInPlace(x);
+  L.transpose().triangularView<Eigen::Upper>().solveInPlace(x);
+}
+
 }  // namespace
 
 Status GaussSeidelSolver::prepare(const Eigen::MatrixXd& W, std::vector<ConstraintBlock> blocks) {
@@ -180,18 +203,10 @@ Status GaussSeidelSolver::prepare(const Eigen::MatrixXd& W, std::vector<Constrai
       ldlt.compute(Wbb);
       regularisedBlocks_.push_back(static_cast<int>(k));
     }
-    BlockData& d = data_[k];
-    d.inverse.topLeftCorner(b.rows, b.rows) = ldlt.solve(Eigen::MatrixXd::Identity(b.rows, b.rows));
-    d.leadingInverse = 1.0 / Wbb(0, 0);
-    if (b.rows == 3) {
-      const Eigen::Matrix2d Wtt = Wbb.bottomRightCorner(2, 2);
-      d.trailingInverse = Wtt.inverse();
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(Wtt);
-      d.tangentBasis = eigen.eigenvectors();
-      d.tangentCompliance = eigen.eigenvalues();
-    }
+    fillBlockData(Wbb, ldlt, data_[k]);
   }
   prepareDirect();
+  prepareReduced(epsilon);
   delta_.setZero(n);
   prepared_ = true;
   return Status::success();
@@ -221,47 +236,115 @@ void GaussSeidelSolver::prepareDirect() {
   rhs_.resize(W_.rows());
 }
 
-double GaussSeidelSolver::sweep(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda,
-                                bool& finite) const {
+void GaussSeidelSolver::prepareReduced(double epsilon) {
+  Reduced& r = reduced_;
+  r.active = false;
+  if (!settings_.eliminateBilateral || direct_ || W_.rows() == 0) return;
+  r.linearRows.clear();
+  r.contactRows.clear();
+  r.blocks.clear();
+  for (const ConstraintBlock& b : blocks_) {
+    if (b.law == ConstraintLaw::Sliding) return;  // the sliding law is not symmetric: iterate on all
+    const bool bilateral = b.law == ConstraintLaw::Bilateral;
+    auto& rows = bilateral ? r.linearRows : r.contactRows;
+    if (!bilateral) {
+      ConstraintBlock c = b;
+      c.firstRow = static_cast<int>(r.contactRows.size());
+      r.blocks.push_back(c);
+    }
+    for (int i = 0; i < b.rows; ++i) rows.push_back(b.firstRow + i);
+  }
+  if (r.linearRows.empty() || r.contactRows.empty()) return;
+  const Index nl = Index(r.linearRows.size()), nc = Index(r.contactRows.size());
+  const Eigen::LLT<Eigen::MatrixXd> llt(W_(r.linearRows, r.linearRows));
+  // An over-constrained (singular) bilateral set keeps the plain iteration, which tolerates it.
+  if (llt.info() != Eigen::Success) return;
+  r.linearFactor = llt.matrixL();
+  const Eigen::VectorXd d = r.linearFactor.diagonal();
+  if (!(d.minCoeff() > 1e-6 * d.maxCoeff())) return;
+  r.contactToLinear = W_(r.contactRows, r.linearRows);
+  r.coupling = r.contactToLinear.transpose();
+  solveLinear(r.linearFactor, r.coupling);
+  r.W = W_(r.contactRows, r.contactRows);
+  r.W.noalias() -= r.contactToLinear * r.coupling;
+  r.W = (0.5 * (r.W + r.W.transpose())).eval();
+  r.data.assign(r.blocks.size(), BlockData{});
+  for (std::size_t k = 0; k < r.blocks.size(); ++k) {
+    const ConstraintBlock& b = r.blocks[k];
+    auto Wbb = r.W.block(b.firstRow, b.firstRow, b.rows, b.rows);
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(Wbb);
+    if (!(ldlt.vectorD().minCoeff() >= epsilon)) return;  // a rigid contact: leave it to the plain path
+    fillBlockData(Wbb, ldlt, r.data[k]);
+  }
+  r.deltaLinear.resize(nl);
+  r.linearFree.resize(nl);
+  r.delta.resize(nc);
+  r.lambda.resize(nc);
+  r.active = true;
+}
+
+bool GaussSeidelSolver::solveReduced(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda) {
+  Reduced& r = reduced_;
+  r.deltaLinear = deltaFree(r.linearRows);
+  r.linearFree = r.deltaLinear;
+  solveLinear(r.linearFactor, r.linearFree);  // W_LL⁻¹ δ_L
+  r.delta = deltaFree(r.contactRows);
+  r.delta.noalias() -= r.contactToLinear * r.linearFree;  // δ̃
+  r.lambda = lambda(r.contactRows);                        // the warm start
+  bool finite = true;
+  bool converged = false;
+  for (int it = 0; it < settings_.maxIterations && finite && !converged; ++it)
+    converged = sweep(r.W, r.blocks, r.data, r.delta, r.lambda, finite) <= 0.1 * settings_.tolerance;
+  if (!converged || !finite) return false;
+  lambda(r.contactRows) = r.lambda;
+  Eigen::VectorXd linear = -r.linearFree;
+  linear.noalias() -= r.coupling * r.lambda;  // λ_L = −W_LL⁻¹ (δ_L + W_LN λ_N)
+  lambda(r.linearRows) = linear;
+  return true;
+}
+
+double GaussSeidelSolver::sweep(const Eigen::MatrixXd& W, const std::vector<ConstraintBlock>& blocks,
+                                const std::vector<BlockData>& data, const Eigen::VectorXd& deltaFree,
+                                Eigen::VectorXd& lambda, bool& finite) {
   double change = 0.0;
-  for (std::size_t k = 0; k < blocks_.size(); ++k) {
-    const ConstraintBlock& b = blocks_[k];
-    const BlockData& d = data_[k];
+  for (std::size_t k = 0; k < blocks.size(); ++k) {
+    const ConstraintBlock& b = blocks[k];
+    const BlockData& d = data[k];
     const Index f = b.firstRow;
     double c = 0.0;
     switch (b.law) {
       case ConstraintLaw::Bilateral:
         switch (b.rows) {
           case 1:
-            c = bilateral<1>(W_, deltaFree, lambda, f, d.inverse);
+            c = bilateral<1>(W, deltaFree, lambda, f, d.inverse);
             break;
           case 2:
-            c = bilateral<2>(W_, deltaFree, lambda, f, d.inverse);
+            c = bilateral<2>(W, deltaFree, lambda, f, d.inverse);
             break;
           case 3:
-            c = bilateral<3>(W_, deltaFree, lambda, f, d.inverse);
+            c = bilateral<3>(W, deltaFree, lambda, f, d.inverse);
             break;
           case 4:
-            c = bilateral<4>(W_, deltaFree, lambda, f, d.inverse);
+            c = bilateral<4>(W, deltaFree, lambda, f, d.inverse);
             break;
           case 5:
-            c = bilateral<5>(W_, deltaFree, lambda, f, d.inverse);
+            c = bilateral<5>(W, deltaFree, lambda, f, d.inverse);
             break;
           default:
-            c = bilateral<6>(W_, deltaFree, lambda, f, d.inverse);
+            c = bilateral<6>(W, deltaFree, lambda, f, d.inverse);
             break;
         }
         break;
       case ConstraintLaw::Unilateral: {
-        const double e = freeViolation<1>(W_, deltaFree, lambda, f)(0);
-        c = store<1>(W_, lambda, f, Eigen::Matrix<double, 1, 1>(std::max(0.0, -e * d.leadingInverse)));
+        const double e = freeViolation<1>(W, deltaFree, lambda, f)(0);
+        c = store<1>(W, lambda, f, Eigen::Matrix<double, 1, 1>(std::max(0.0, -e * d.leadingInverse)));
         break;
       }
       case ConstraintLaw::UnilateralFriction: {
         // Normal first (with the current tangential forces), then the 2×2 tangential solve corrected
         // by the new normal force; outside the cone ‖λ_t‖ ≤ μ_s λ_n, slide on its boundary.
-        const Eigen::Vector3d e = freeViolation<3>(W_, deltaFree, lambda, f);
-        const auto Wbb = W_.block<3, 3>(f, f);
+        const Eigen::Vector3d e = freeViolation<3>(W, deltaFree, lambda, f);
+        const auto Wbb = W.block<3, 3>(f, f);
         Eigen::Vector3d next = Eigen::Vector3d::Zero();
         next(0) =
             std::max(0.0, -(e(0) + Wbb.block<1, 2>(0, 1).dot(lambda.segment<2>(f + 1))) * d.leadingInverse);
@@ -272,18 +355,18 @@ double GaussSeidelSolver::sweep(const Eigen::VectorXd& deltaFree, Eigen::VectorX
           if (next.tail<2>().norm() > bound)
             next.tail<2>() = slideOnCone(et, d.tangentBasis, d.tangentCompliance, bound);
         }
-        c = store<3>(W_, lambda, f, next);
+        c = store<3>(W, lambda, f, next);
         break;
       }
       case ConstraintLaw::Sliding: {
         // Authors' insertion law: the axial force is μ_n times the axial component of the force that
         // would stick the whole block (3×3 inverse); the lateral rows are then solved exactly.
-        const Eigen::Vector3d e = freeViolation<3>(W_, deltaFree, lambda, f);
-        const auto Wbb = W_.block<3, 3>(f, f);
+        const Eigen::Vector3d e = freeViolation<3>(W, deltaFree, lambda, f);
+        const auto Wbb = W.block<3, 3>(f, f);
         Eigen::Vector3d next;
         next(0) = -b.friction * d.inverse.block<1, 3>(0, 0).dot(e);
         next.tail<2>() = -(d.trailingInverse * (e.tail<2>() + Wbb.block<2, 1>(1, 0) * next(0)));
-        c = store<3>(W_, lambda, f, next);
+        c = store<3>(W, lambda, f, next);
         break;
       }
     }
@@ -311,16 +394,20 @@ Result<SolveReport> GaussSeidelSolver::solve(const Eigen::VectorXd& deltaFree, E
     }
     lambda.resize(n);
     lambda = lu_.solve(rhs_);  // then one sweep measures (and polishes) it
-  } else if (!settings_.warmStart || lambda.size() != n) {
-    lambda.setZero(n);
-  } else if (!lambda.allFinite()) {
-    return solverError("the warm-start lambda is not finite (reset it after a failed solve)");
+  } else {
+    if (!settings_.warmStart || lambda.size() != n) {
+      lambda.setZero(n);
+    } else if (!lambda.allFinite()) {
+      return solverError("the warm-start lambda is not finite (reset it after a failed solve)");
+    }
+    // Unconverged, it leaves λ as it was: the sweeps below start from there.
+    if (reduced_.active) solveReduced(deltaFree, lambda);
   }
 
   SolveReport report;
   bool finite = true;
   while (report.iterations < settings_.maxIterations) {
-    report.residual = sweep(deltaFree, lambda, finite);
+    report.residual = sweep(W_, blocks_, data_, deltaFree, lambda, finite);
     ++report.iterations;
     if (!finite)
       return solverError("non-finite force after " + to_string(report.iterations) + " Gauss-Seidel sweeps");

@@ -504,7 +504,7 @@ class SceneParser {
 
   static void solver(const json& j, const std::string& path, engine::SceneDescription& d) {
     const Object o(j, path,
-                   {"max_iterations", "tolerance", "warm_start", "direct_linear", "regularisation",
+                   {"max_iterations", "tolerance", "warm_start", "direct_linear", "eliminate_bilateral", "regularisation",
                     "block_regularisation", "symmetry_tolerance", "tissue_solver"});
     if (o.has("tissue_solver")) {
       const json& m = o["tissue_solver"];
@@ -518,6 +518,8 @@ class SceneParser {
     s.tolerance = optionalNumber(o, "tolerance", s.tolerance, Bound::Positive);
     if (o.has("warm_start")) s.warmStart = boolean(o["warm_start"], o.path("warm_start"));
     if (o.has("direct_linear")) s.directLinear = boolean(o["direct_linear"], o.path("direct_linear"));
+    if (o.has("eliminate_bilateral"))
+      s.eliminateBilateral = boolean(o["eliminate_bilateral"], o.path("eliminate_bilateral"));
     s.regularisation = optionalNumber(o, "regularisation", s.regularisation, Bound::NonNegative);
     s.blockRegularisation = optionalNumber(o, "block_regularisation", s.blockRegularisation, Bound::NonNegative);
     s.symmetryTolerance = optionalNumber(o, "symmetry_tolerance", s.symmetryTolerance, Bound::NonNegative);

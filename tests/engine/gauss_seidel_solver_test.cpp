@@ -393,3 +393,65 @@ TEST(ConstraintSolver, ReportsNonConvergence) {
   ASSERT_FALSE(report.ok());
   EXPECT_NE(report.error().find("did not converge in 2 iterations"), std::string::npos) << report.error();
 }
+
+// Bilateral rows next to contacts (the needle's base and the markers while the tip presses on the
+// foam): they are eliminated exactly and Gauss-Seidel iterates on the contacts alone.
+TEST(ConstraintSolver, BilateralRowsEliminatedAroundAContactClosedForm) {
+  // Row 0 bilateral, row 1 unilateral, W = [2 1; 1 2]. Pressed: W λ = −δ_free gives λ = (−1, 1).
+  // Pulled: the contact opens, λ = (−δ_0 / W_00, 0) = (−0.5, 0), and δ_1 = 1 − 0.5 = 0.5.
+  Eigen::MatrixXd W(2, 2);
+  W << 2, 1, 1, 2;
+  const std::vector<ConstraintBlock> blocks{{ConstraintLaw::Bilateral, 0, 1, 0.0}, {ConstraintLaw::Unilateral, 1, 1, 0.0}};
+  auto solver = tightSolver();
+  Eigen::VectorXd lambda = solveOrFail(solver, W, blocks, Eigen::Vector2d(1, -1));
+  EXPECT_TRUE(solver.eliminatesBilateral());
+  EXPECT_NEAR(lambda(0), -1.0, 1e-13);
+  EXPECT_NEAR(lambda(1), 1.0, 1e-13);
+  lambda = solveOrFail(solver, W, blocks, Eigen::Vector2d(1, 1));
+  EXPECT_NEAR(lambda(0), -0.5, 1e-13);
+  EXPECT_EQ(lambda(1), 0.0);
+  EXPECT_NEAR(solver.violation()(1), 0.5, 1e-13);
+}
+
+TEST(ConstraintSolver, BilateralRowsEliminatedAroundContactsOnRandomSpd) {
+  // A 6-row base, ten 3-row markers and two friction contacts, the contacts amid the bilateral rows.
+  std::vector<ConstraintBlock> blocks{{ConstraintLaw::Bilateral, 0, 6, 0.0}};
+  int row = 6;
+  for (int k = 0; k < 12; ++k) {
+    const bool contact = k == 3 || k == 8;
+    blocks.push_back({contact ? ConstraintLaw::UnilateralFriction : ConstraintLaw::Bilateral, row, 3, contact ? 0.3 : 0.0});
+    row += 3;
+  }
+  const int n = row;
+  // Strong coupling between every row (as a stiff needle gives): plain Gauss-Seidel is slow on it.
+  Eigen::MatrixXd W = randomSpd(n, 11, 1e-2);
+  const Eigen::VectorXd common = randomVector(n, 12);
+  W += 0.5e-2 * common * common.transpose();
+  const Eigen::VectorXd deltaFree = randomVector(n, 13, 1e-3);
+  auto eliminating = tightSolver(1e-13);
+  const Eigen::VectorXd lambda = solveOrFail(eliminating, W, blocks, deltaFree);
+  ASSERT_TRUE(eliminating.eliminatesBilateral());
+  const Eigen::VectorXd delta = deltaFree + W * lambda;
+  for (const ConstraintBlock& b : blocks) {
+    if (b.law == ConstraintLaw::Bilateral) {
+      EXPECT_LT(delta.segment(b.firstRow, b.rows).cwiseAbs().maxCoeff(), 1e-12);
+    }
+  }
+  EXPECT_LT(ne::frictionConeError(blocks, lambda), 1e-12);
+  EXPECT_LT(ne::complementarityError(W, blocks, delta, lambda), 1e-12);
+  // The same fixed point as sweeping over everything, which takes many more sweeps to reach it.
+  ne::GaussSeidelSettings plainSettings = eliminating.settings();
+  plainSettings.eliminateBilateral = false;
+  ne::GaussSeidelSolver plain(plainSettings);
+  ASSERT_TRUE(plain.prepare(W, blocks).ok());
+  EXPECT_FALSE(plain.eliminatesBilateral());
+  Eigen::VectorXd plainLambda;
+  const auto plainReport = plain.solve(deltaFree, plainLambda);
+  ASSERT_TRUE(plainReport.ok()) << plainReport.error();
+  EXPECT_LT(relativeError(lambda, plainLambda), 1e-8);
+  Eigen::VectorXd again;
+  const auto report = eliminating.solve(deltaFree, again);
+  ASSERT_TRUE(report.ok());
+  EXPECT_LE(report->iterations, 3);  // the verifying sweeps only
+  EXPECT_GT(plainReport->iterations, 10 * report->iterations);
+}

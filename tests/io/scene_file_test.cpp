@@ -203,6 +203,7 @@ TEST(SceneFile, MoreMistakesGetClearMessages) {
       {withBox(R"("insertion": { "axial_resistance": 1.5 },)"), "/insertion/axial_resistance: must lie in [0, 1], got 1.5"},
       {withBox(R"("materials": [{ "poisson_ratio": 0.5 }],)"), "/materials/0/poisson_ratio: must lie in (-1, 0.5), got 0.5"},
       {withBox(R"("solver": { "warm_start": 1 },)"), "/solver/warm_start: must be true or false, got 1"},
+      {withBox(R"("solver": { "eliminate_bilateral": "yes" },)"), "/solver/eliminate_bilateral: must be true or false, got string \"yes\""},
       {withBox(R"("solver": { "tissue_solver": "fast" },)"), "/solver/tissue_solver: must be \"exact\", \"warped\" or \"pcg\", got string \"fast\""},
       {withBox(R"("report": ["needle_tip", "tissue_node:18"],)"), "/report/1: \"tissue_node:18\": index 18 is out of range [0, 18)"},
       {withBox(R"("report": ["needle_top"],)"), "/report/0: unknown point \"needle_top\""},

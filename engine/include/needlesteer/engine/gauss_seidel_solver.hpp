@@ -12,7 +12,14 @@
 // point of the sweep solves a linear system: prepare() also LU-factorises it and solve() becomes
 // two triangular solves followed by one verifying sweep. Gauss-Seidel needs thousands of sweeps
 // on such a W (the free needle's rigid modes couple every row), so this is the path that keeps the
-// re-solves cheap; problems with contacts always iterate.
+// re-solves cheap.
+//
+// When the blocks are Bilateral and contacts (Unilateral, UnilateralFriction), without Sliding (the
+// needle's tip on the foam before the puncture, the robot's base and the markers held), the bilateral
+// rows L are eliminated exactly: λ_L = −W_LL⁻¹ (δ_L + W_LN λ_N), which leaves the contact rows N with
+// the Schur complement W̃ = W_NN − W_NL W_LL⁻¹ W_LN and δ̃ = δ_N − W_NL W_LL⁻¹ δ_L. Gauss-Seidel then
+// iterates on the contact blocks alone (a few sweeps: the stiff needle, which couples the base to
+// the tip, is inside W̃), and the verifying sweeps on the whole problem follow as on the direct path.
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <vector>
@@ -33,6 +40,8 @@ struct GaussSeidelSettings {
   bool warmStart = true;
   // Solve all-linear problems (only Bilateral and Sliding blocks) directly, see above.
   bool directLinear = true;
+  // Eliminate the bilateral rows of problems with contacts and no Sliding block, see above.
+  bool eliminateBilateral = true;
   // Compliance added to every diagonal entry of W (m/N): makes over-constrained, inconsistent
   // sets solvable as slightly soft constraints (SOFA's W + rI). 0 keeps the constraints hard.
   double regularisation = 0.0;
@@ -80,6 +89,8 @@ class GaussSeidelSolver {
   const std::vector<int>& regularisedBlocks() const { return regularisedBlocks_; }
   // Whether the last prepare() set up the direct path (all laws linear and the system regular).
   bool direct() const { return direct_; }
+  // Whether it set up the elimination of the bilateral rows (contacts, no sliding, W_LL regular).
+  bool eliminatesBilateral() const { return reduced_.active; }
 
  private:
   // Precomputed per block: the inverse of its diagonal block W_bb, 1 / (W_bb)_00, for the three-row
@@ -93,8 +104,26 @@ class GaussSeidelSolver {
     Eigen::Vector2d tangentCompliance = Eigen::Vector2d::Zero();
   };
 
+  // The contact rows after the elimination of the bilateral ones (see the header comment).
+  struct Reduced {
+    bool active = false;
+    std::vector<Eigen::Index> linearRows, contactRows;  // L and N, in the order of W
+    Eigen::MatrixXd linearFactor;                       // L of W_LL = L Lᵀ
+    Eigen::MatrixXd coupling;                           // W_LL⁻¹ W_LN
+    Eigen::MatrixXd contactToLinear;                    // W_NL
+    Eigen::MatrixXd W;                                  // W̃
+    std::vector<ConstraintBlock> blocks;                // the contact blocks, rows renumbered in N
+    std::vector<BlockData> data;
+    Eigen::VectorXd deltaLinear, linearFree, delta, lambda;
+  };
+
   void prepareDirect();
-  double sweep(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda, bool& finite) const;
+  void prepareReduced(double epsilon);
+  // Runs the reduced iteration and sets λ (both parts) from it; false if it did not converge.
+  bool solveReduced(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda);
+  static double sweep(const Eigen::MatrixXd& W, const std::vector<ConstraintBlock>& blocks,
+                      const std::vector<BlockData>& data, const Eigen::VectorXd& deltaFree,
+                      Eigen::VectorXd& lambda, bool& finite);
 
   Settings settings_;
   Eigen::MatrixXd W_;
@@ -104,6 +133,7 @@ class GaussSeidelSolver {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;  // of the fixed-point system, on the direct path
   Eigen::VectorXd rhs_;
   bool direct_ = false;
+  Reduced reduced_;
   Eigen::VectorXd delta_;
   bool prepared_ = false;
 };
