@@ -16,6 +16,7 @@ Status TissueSystem::factoriseRest() {
   restSlot_.clear();
   slots_ = 0;
   restActiveNodes_.clear();  // A₀ may have changed (regularisation, mode)
+  gatheredActive_.clear();
   restFactorised_ = true;
   return {};
 }

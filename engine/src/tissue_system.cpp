@@ -233,13 +233,21 @@ void TissueSystem::response(const Eigen::VectorXd& lambda, const std::vector<int
     for (int n : nodes) dx.segment<3>(3 * n).noalias() = pcgResponse_.middleRows<3>(3 * n) * lambda;
     return;
   }
-  responseG_.noalias() = activeH_.transpose() * lambda;
-  for (int n : nodes) {
-    Vec3 v = Vec3::Zero();
-    for (size_t a = 0; a < activeNodes_.size(); ++a)
-      v.noalias() += restColumns_[size_t(activeSlots_[a])].middleRows<3>(3 * n) * responseG_.segment<3>(3 * Eigen::Index(a));
-    dx.segment<3>(3 * n) = nodal_[static_cast<size_t>(n)] * v;
+  if (nodes != gatheredNodes_ || activeNodes_ != gatheredActive_) {
+    const Eigen::Index rows = 3 * Eigen::Index(nodes.size()), cols = 3 * Eigen::Index(activeNodes_.size());
+    gathered_.resize(rows, cols);
+    for (size_t a = 0; a < activeNodes_.size(); ++a) {
+      const auto& column = restColumns_[size_t(activeSlots_[a])];
+      for (size_t k = 0; k < nodes.size(); ++k)
+        gathered_.block<3, 3>(3 * Eigen::Index(k), 3 * Eigen::Index(a)) = column.middleRows<3>(3 * nodes[k]);
+    }
+    gatheredNodes_ = nodes;
+    gatheredActive_ = activeNodes_;
   }
+  responseG_.noalias() = activeH_.transpose() * lambda;
+  responseNodes_.noalias() = gathered_ * responseG_;
+  for (size_t k = 0; k < nodes.size(); ++k)
+    dx.segment<3>(3 * nodes[k]) = nodal_[static_cast<size_t>(nodes[k])] * responseNodes_.segment<3>(3 * Eigen::Index(k));
 }
 
 void TissueSystem::applyIncrement(const Eigen::VectorXd& dx) {

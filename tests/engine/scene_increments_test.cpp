@@ -19,30 +19,44 @@ void checkPartialIncrements(ne::TissueSolverMode mode) {
   for (const auto& m : s->observations().modelPoints()) rest.push_back(m.position(s->tissue().positions()));
   s->setObservations(rest);
   ne::Pose p = s->robotPose();
-  for (int i = 0; i < 40; ++i) {  // 10 mm: punctured, two coupling points
-    p.position.x() += 0.25e-3;
-    p.position.y() += 0.02e-3;
-    s->setRobotPose(p);
-    auto r = s->step();
-    ASSERT_TRUE(r.ok()) << r.error();
-  }
-  ASSERT_TRUE(s->insertion().punctured());
-  // The last step's rows and λ, perturbed so that nothing is at its converged value.
-  Eigen::VectorXd lambda = s->lambda();
-  ASSERT_GT(lambda.size(), 0);
-  for (Eigen::Index i = 0; i < lambda.size(); ++i) lambda[i] *= 1.0 + 0.01 * double(i % 7);
+  auto push = [&](int steps) {
+    for (int i = 0; i < steps; ++i) {
+      p.position.x() += 0.25e-3;
+      p.position.y() += 0.02e-3;
+      s->setRobotPose(p);
+      auto r = s->step();
+      ASSERT_TRUE(r.ok()) << r.error();
+    }
+  };
+  auto check = [&](const std::vector<int>& nodes) {
+    // The last step's rows and λ, perturbed so that nothing is at its converged value.
+    Eigen::VectorXd lambda = s->lambda();
+    ASSERT_GT(lambda.size(), 0);
+    for (Eigen::Index i = 0; i < lambda.size(); ++i) lambda[i] *= 1.0 + 0.01 * double(i % 7);
+    Eigen::VectorXd needleFull, tissueFull, needlePart, tissuePart;
+    s->correctedIncrements(lambda, needleFull, tissueFull);
+    s->correctedIncrements(lambda, nodes, needlePart, tissuePart);
+    ASSERT_EQ(needlePart.size(), needleFull.size());
+    ASSERT_EQ(tissuePart.size(), tissueFull.size());
+    EXPECT_LE((needlePart - needleFull).norm(), 1e-12 * needleFull.norm());
+    const double scale = tissueFull.cwiseAbs().maxCoeff();
+    ASSERT_GT(scale, 0.0);
+    for (int n : nodes)
+      EXPECT_LE((tissuePart.segment<3>(3 * n) - tissueFull.segment<3>(3 * n)).cwiseAbs().maxCoeff(), 1e-12 * scale)
+          << "node " << n;
+  };
   const std::vector<int> nodes = {0, 17, 123, 350, 351, 699};  // fixed corner, inner and marker-carrying nodes
-  Eigen::VectorXd needleFull, tissueFull, needlePart, tissuePart;
-  s->correctedIncrements(lambda, needleFull, tissueFull);
-  s->correctedIncrements(lambda, nodes, needlePart, tissuePart);
-  ASSERT_EQ(needlePart.size(), needleFull.size());
-  ASSERT_EQ(tissuePart.size(), tissueFull.size());
-  EXPECT_LE((needlePart - needleFull).norm(), 1e-12 * needleFull.norm());
-  const double scale = tissueFull.cwiseAbs().maxCoeff();
-  ASSERT_GT(scale, 0.0);
-  for (int n : nodes)
-    EXPECT_LE((tissuePart.segment<3>(3 * n) - tissueFull.segment<3>(3 * n)).cwiseAbs().maxCoeff(), 1e-12 * scale)
-        << "node " << n;
+  push(40);  // 10 mm: punctured, two coupling points
+  ASSERT_TRUE(s->insertion().punctured());
+  check(nodes);
+  check({5, 17, 400});  // another list on the same step
+  // 10 mm more: new coupling points, so other tissue nodes carry constraints (the warped mode's
+  // gathered columns must follow), and the same lists again.
+  const size_t points = s->insertion().couplingPoints().size();
+  push(40);
+  ASSERT_GT(s->insertion().couplingPoints().size(), points);
+  check({5, 17, 400});  // the list of the last call first: only the constrained nodes changed
+  check(nodes);
 }
 
 }  // namespace

@@ -110,8 +110,12 @@ class TissueSystem {
   int slots_ = 0;
   std::vector<int> activeSlots_;            // restSlot_ of each of activeNodes_ (warped)
   // Work buffers of response(): the const response() must not run on one object from two threads at once.
-  mutable Eigen::VectorXd responseG_;
+  mutable Eigen::VectorXd responseG_, responseNodes_;
   mutable Eigen::MatrixXd responseRhs_, responseX_;
+  // response(λ, nodes): A₀⁻¹ restricted to the rows of those nodes and the columns of the active
+  // DoFs (3·|nodes| × 3m), gathered again when either set changes; one matrix-vector product a call.
+  mutable Eigen::MatrixXd gathered_;
+  mutable std::vector<int> gatheredNodes_, gatheredActive_;
   std::vector<int> activeNodes_;            // nodes touched by the last H_v
   RowMatrix activeH_;                       // H̃ = H_v R̄ on the active nodes' DoFs: rows × 3·active
   Eigen::MatrixXd restActive_;              // A₀⁻¹ restricted to the active DoFs ...
