@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace needlesteer::engine {
@@ -179,7 +180,7 @@ void CorotationalTetraForceField::updateRotations(const Positions& x) {
   const int n = elementCount();
   for (int first = 0; first < n; first += 4) {
     const int count = std::min(4, n - first);
-    Mat3 f[4], r[4];
+    Mat3 f[4], r[4], stretch[4];
     bool near[4] = {false, false, false, false};
     for (int k = 0; k < count; ++k) {
       const Element& el = elements_[static_cast<size_t>(first + k)];
@@ -188,15 +189,19 @@ void CorotationalTetraForceField::updateRotations(const Positions& x) {
       near[k] = f[k].allFinite() && f[k].determinant() > 0.0;
       if (!near[k]) f[k] = r[k];  // a lane that converges at once; its result is not used
     }
-    const unsigned converged = polarRotationsNear(f, r, count);
+    const unsigned converged = polarRotationsNear(f, r, count, stretch);
     for (int k = 0; k < count; ++k) {
       Element& el = elements_[static_cast<size_t>(first + k)];
       if (near[k] && (converged >> k & 1u)) {
         el.rotation = r[k];
+        el.stretch = stretch[k];
         continue;
       }
       const Mat3 fe = near[k] ? f[k] : deformationGradient(el, x);
-      if (!fe.allFinite()) continue;
+      if (!fe.allFinite()) {
+        el.stretch.setConstant(std::numeric_limits<double>::quiet_NaN());  // as addForce(x) would give
+        continue;
+      }
       if (fe.determinant() <= 0.0) ++invertedCount_;
       // polar(F) = R_prev polar(R_prev^T F) for any rotation R_prev: a warm start, same result.
       Mat3 q;
@@ -205,6 +210,8 @@ void CorotationalTetraForceField::updateRotations(const Positions& x) {
       } else {
         el.rotation = svdRotation(fe);
       }
+      const Mat3 g = el.rotation.transpose() * fe;
+      el.stretch = 0.5 * (g + g.transpose());
     }
   }
 }
@@ -230,6 +237,17 @@ void CorotationalTetraForceField::addForce(const Positions& x, Eigen::Ref<Eigen:
   // the 12x12 matrix, since B u is the linear strain sym(R^T F) - I of the co-rotated displacement.
   for (const auto& el : elements_) {
     const Mat34 fe = -el.volume * (el.rotation * localStress(el, x)) * el.grad;
+    for (int a = 0; a < 4; ++a) f.segment<3>(3 * el.nodes[static_cast<size_t>(a)]) += fe.col(a);
+  }
+}
+
+void CorotationalTetraForceField::addForceAtLastRotations(Eigen::Ref<Eigen::VectorXd> f) const {
+  assert(f.size() == dofCount());
+  // As addForce(), with ε = sym(RᵀF) − I from updateRotations() instead of from x again.
+  for (const auto& el : elements_) {
+    const Mat3 eps = el.stretch - Mat3::Identity();
+    const Mat3 sigma = el.lambda * eps.trace() * Mat3::Identity() + 2.0 * el.mu * eps;
+    const Mat34 fe = -el.volume * (el.rotation * sigma) * el.grad;
     for (int a = 0; a < 4; ++a) f.segment<3>(3 * el.nodes[static_cast<size_t>(a)]) += fe.col(a);
   }
 }

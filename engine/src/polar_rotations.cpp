@@ -40,7 +40,7 @@ inline void select(const Mask& where, const Mat3Lanes& yes, Mat3Lanes& into) {
 
 inline bool anyLane(const Mask& m) { return (m[0] | m[1]) != 0; }
 
-unsigned lanesNear(const Mat3* f, Mat3* r, int count) {
+unsigned lanesNear(const Mat3* f, Mat3* r, int count, Mat3* s) {
   Mat3Lanes F, R, G, dR, next;
   load(f, count, F);
   load(r, count, R);
@@ -96,17 +96,20 @@ unsigned lanesNear(const Mat3* f, Mat3* r, int count) {
     converged |= 1u << k;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) r[k](i, j) = R.m[i][j][k];
+    if (s)  // G = RᵀF of the last rotation (its skew part is at rounding)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) s[k](i, j) = 0.5 * (G.m[i][j][k] + G.m[j][i][k]);
   }
   return converged;
 }
 
 }  // namespace
 
-unsigned polarRotationsNear(const Mat3* f, Mat3* r, int count) {
+unsigned polarRotationsNear(const Mat3* f, Mat3* r, int count, Mat3* s) {
   count = std::min(count, 4);
   unsigned converged = 0;
   for (int first = 0; first < count; first += kLanes)
-    converged |= lanesNear(f + first, r + first, std::min(kLanes, count - first)) << first;
+    converged |= lanesNear(f + first, r + first, std::min(kLanes, count - first), s ? s + first : nullptr) << first;
   return converged;
 }
 

@@ -20,10 +20,11 @@
 namespace needlesteer::engine {
 
 // For each lane k < count (1 to 4): f[k] a deformation gradient with det > 0, r[k] a rotation near its
-// polar rotation, replaced by that rotation (to |ω| < 1e-8, whose error, O(|ω|²), is at rounding).
+// polar rotation, replaced by that rotation (to |ω| < 1e-8, whose error, O(|ω|²), is at rounding),
+// and, if s is not null, s[k] = sym(RᵀF) with that rotation (the stretch the elastic force needs).
 // Returns the bit mask of the lanes that converged. A lane fails, and keeps r[k] unchanged, when its
 // Hessian is not clearly positive definite, when an iteration would turn it by more than 0.1 rad, or
 // after 6 iterations: the caller then uses a method that starts from nothing.
-unsigned polarRotationsNear(const Mat3* f, Mat3* r, int count);
+unsigned polarRotationsNear(const Mat3* f, Mat3* r, int count, Mat3* s = nullptr);
 
 }  // namespace needlesteer::engine

@@ -99,7 +99,7 @@ Status TissueSystem::freeMotion(const Eigen::VectorXd& externalForce, Eigen::Vec
     updateNodalRotations();
   }
   Eigen::VectorXd b = externalForce.size() == dofCount() ? externalForce : Eigen::VectorXd::Zero(dofCount());
-  field_.addForce(x_, b);
+  field_.addForceAtLastRotations(b);  // at x_, from the rotation update above
   for (int node = 0; node < nodeCount(); ++node)
     if (fixed_[static_cast<size_t>(node)]) b.segment<3>(3 * node).setZero();
   Eigen::MatrixXd x;

@@ -50,6 +50,18 @@ void BM_TetAddForce(benchmark::State& state) {
 }
 BENCHMARK(BM_TetAddForce)->Unit(benchmark::kMicrosecond);
 
+// The free motion's path: the same force from the stretch that updateRotations() kept.
+void BM_TetAddForceAtLastRotations(benchmark::State& state) {
+  PaperFoam s;
+  s.ff.updateRotations(s.x);
+  for (auto _ : state) {
+    s.f.setZero();
+    s.ff.addForceAtLastRotations(s.f);
+    benchmark::DoNotOptimize(s.f.data());
+  }
+}
+BENCHMARK(BM_TetAddForceAtLastRotations)->Unit(benchmark::kMicrosecond);
+
 void BM_TetAssembleInto(benchmark::State& state) {
   PaperFoam s;
   s.ff.updateRotations(s.x);

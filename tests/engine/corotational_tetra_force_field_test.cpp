@@ -225,6 +225,12 @@ TEST(TetForceField, EveryElementGetsThePolarFactorStepAfterStep) {
     }
     EXPECT_EQ(ff.invertedElementCount(), inverted);
     EXPECT_EQ(checked, ff.elementCount() - inverted);
+    // The force from the stretch the update kept is the force from x.
+    Eigen::VectorXd fromX = Eigen::VectorXd::Zero(ff.dofCount()), kept = fromX;
+    ff.addForce(x, fromX);
+    ff.addForceAtLastRotations(kept);
+    ASSERT_GT(fromX.norm(), 0.0);
+    EXPECT_LT((kept - fromX).cwiseAbs().maxCoeff(), 1e-12 * fromX.cwiseAbs().maxCoeff());
   };
   // A bar bent and twisted a little more at each of 40 steps (the warm-started case), stretched by up
   // to 30 %, then turned by 1 rad at once (too far for the batch: the fallback must take over).

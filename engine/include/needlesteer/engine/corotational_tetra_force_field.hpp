@@ -50,6 +50,9 @@ class CorotationalTetraForceField {
 
   // f += restoring elastic force -R K0 (R^T x_e - x0_e) per element, with the stored rotations (eq. 4).
   void addForce(const Positions& x, Eigen::Ref<Eigen::VectorXd> f) const;
+  // The same force at the x of the last updateRotations(x), from the stretch sym(RᵀF) that the update
+  // computed: no second pass over the positions (the free motion of every step).
+  void addForceAtLastRotations(Eigen::Ref<Eigen::VectorXd> f) const;
 
   // Appends scale * R K0 R^T per element (eq. 11) as triplets at rows/columns shifted by dofOffset.
   void addStiffness(std::vector<Eigen::Triplet<double>>& triplets, double scale = 1.0,
@@ -72,6 +75,7 @@ class CorotationalTetraForceField {
     std::array<int, 4> nodes{};
     Eigen::Matrix<double, 3, 4> grad;  // columns: rest gradients of the 4 shape functions [1/m]
     Mat3 rotation = Mat3::Identity();
+    Mat3 stretch = Mat3::Identity();  // sym(RᵀF) at the last updateRotations() (NaN: F was not finite)
     double volume = 0.0;
     double lambda = 0.0;
     double mu = 0.0;
