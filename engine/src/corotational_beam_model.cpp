@@ -207,40 +207,7 @@ double CorotationalBeamModel::strainEnergy() const {
 void CorotationalBeamModel::addStiffness(std::vector<Eigen::Triplet<double>>& triplets, BeamTangent tangent,
                                          int dofOffset) const {
   for (int e = 0; e < beamCount(); ++e) {
-    const Kinematics k = kinematics(e);
-    const Mat7& kn = beam(e).naturalStiffness();
-    Mat12 kt = k.b.transpose() * kn * k.b;  // eq. 11
-    if (tangent == BeamTangent::full) {
-      const Vec7 s = kn * k.deformation;
-      const Vec3 thetaA = k.deformation.segment<3>(1);
-      const Vec3 thetaB = k.deformation.segment<3>(4);
-      // World moments M = R_e J⁻ᵀ m and their variation at fixed natural forces.
-      const Mat3 jA = leftJacobianInverse(thetaA);
-      const Mat3 jB = leftJacobianInverse(thetaB);
-      const Vec3 mA = k.frame * jA.transpose() * s.segment<3>(1);
-      const Vec3 mB = k.frame * jB.transpose() * s.segment<3>(4);
-      const double l = std::max(k.length, 1e-12 * beam(e).length());
-      Mat3x12 dx = Mat3x12::Zero();  // δ(x_b − x_a)
-      dx.leftCols<3>() = -Mat3::Identity();
-      dx.middleCols<3>(6) = Mat3::Identity();
-      const Mat3 hA = k.frame * jacobianInverseTransposeDerivative(thetaA, s.segment<3>(1)) * jA *
-                      k.frame.transpose();
-      const Mat3 hB = k.frame * jacobianInverseTransposeDerivative(thetaB, s.segment<3>(4)) * jB *
-                      k.frame.transpose();
-      const Mat3x12 dmA = -skew(mA) * k.spin + hA * relativeSpin(k.spin, 0);
-      const Mat3x12 dmB = -skew(mB) * k.spin + hB * relativeSpin(k.spin, 1);
-      const Vec3 sum = mA + mB;
-      const Mat3x12 dSum = dmA + dmB;
-      const Mat3x12 de1 = (Mat3::Identity() - k.e1 * k.e1.transpose()) * dx / l;
-      const double tau = k.e1.dot(sum);
-      const Eigen::Matrix<double, 1, 12> dTau = sum.transpose() * de1 + k.e1.transpose() * dSum;
-      const Mat3x12 dgXb = s(0) * de1 - (k.e1.cross(sum) / (l * l)) * (k.e1.transpose() * dx) -
-                           skew(sum) * de1 / l + skew(k.e1) * dSum / l;
-      kt.middleRows<3>(0) -= dgXb;
-      kt.middleRows<3>(3) += dmA - 0.5 * k.e1 * dTau - 0.5 * tau * de1;
-      kt.middleRows<3>(6) += dgXb;
-      kt.middleRows<3>(9) += dmB - 0.5 * k.e1 * dTau - 0.5 * tau * de1;
-    }
+    const Mat12 kt = beamStiffness(e, tangent);
     // Every entry, zeros included: the sparsity pattern stays the same from step to step, so a
     // caller can analyse it once.
     const int base = dofOffset + dofsPerNode * e;
@@ -248,6 +215,44 @@ void CorotationalBeamModel::addStiffness(std::vector<Eigen::Triplet<double>>& tr
       for (int i = 0; i < 12; ++i) triplets.emplace_back(base + i, base + j, kt(i, j));
     }
   }
+}
+
+Mat12 CorotationalBeamModel::beamStiffness(int e, BeamTangent tangent) const {
+  const Kinematics k = kinematics(e);
+  const Mat7& kn = beam(e).naturalStiffness();
+  Mat12 kt = k.b.transpose() * kn * k.b;  // eq. 11
+  if (tangent == BeamTangent::full) {
+    const Vec7 s = kn * k.deformation;
+    const Vec3 thetaA = k.deformation.segment<3>(1);
+    const Vec3 thetaB = k.deformation.segment<3>(4);
+    // World moments M = R_e J⁻ᵀ m and their variation at fixed natural forces.
+    const Mat3 jA = leftJacobianInverse(thetaA);
+    const Mat3 jB = leftJacobianInverse(thetaB);
+    const Vec3 mA = k.frame * jA.transpose() * s.segment<3>(1);
+    const Vec3 mB = k.frame * jB.transpose() * s.segment<3>(4);
+    const double l = std::max(k.length, 1e-12 * beam(e).length());
+    Mat3x12 dx = Mat3x12::Zero();  // δ(x_b − x_a)
+    dx.leftCols<3>() = -Mat3::Identity();
+    dx.middleCols<3>(6) = Mat3::Identity();
+    const Mat3 hA = k.frame * jacobianInverseTransposeDerivative(thetaA, s.segment<3>(1)) * jA *
+                    k.frame.transpose();
+    const Mat3 hB = k.frame * jacobianInverseTransposeDerivative(thetaB, s.segment<3>(4)) * jB *
+                    k.frame.transpose();
+    const Mat3x12 dmA = -skew(mA) * k.spin + hA * relativeSpin(k.spin, 0);
+    const Mat3x12 dmB = -skew(mB) * k.spin + hB * relativeSpin(k.spin, 1);
+    const Vec3 sum = mA + mB;
+    const Mat3x12 dSum = dmA + dmB;
+    const Mat3x12 de1 = (Mat3::Identity() - k.e1 * k.e1.transpose()) * dx / l;
+    const double tau = k.e1.dot(sum);
+    const Eigen::Matrix<double, 1, 12> dTau = sum.transpose() * de1 + k.e1.transpose() * dSum;
+    const Mat3x12 dgXb = s(0) * de1 - (k.e1.cross(sum) / (l * l)) * (k.e1.transpose() * dx) -
+                         skew(sum) * de1 / l + skew(k.e1) * dSum / l;
+    kt.middleRows<3>(0) -= dgXb;
+    kt.middleRows<3>(3) += dmA - 0.5 * k.e1 * dTau - 0.5 * tau * de1;
+    kt.middleRows<3>(6) += dgXb;
+    kt.middleRows<3>(9) += dmB - 0.5 * k.e1 * dTau - 0.5 * tau * de1;
+  }
+  return kt;
 }
 
 void CorotationalBeamModel::applyIncrement(const Eigen::Ref<const VecX>& dx) {

@@ -3,23 +3,28 @@
 namespace needlesteer::engine {
 
 Status NeedleSystem::freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree) {
-  triplets_.clear();
-  model_.addStiffness(triplets_, BeamTangent::material);
-  for (int d = 0; d < 6; ++d) triplets_.emplace_back(d, d, kn_);
-  a_.resize(dofCount(), dofCount());
-  a_.setFromTriplets(triplets_.begin(), triplets_.end());
-  if (!analysed_) {
-    ldlt_.analyzePattern(a_);
-    analysed_ = true;
+  constexpr int kNode = CorotationalBeamModel::dofsPerNode;
+  a_.reset(dofCount(), 2 * kNode - 1);
+  for (int e = 0; e < model_.beamCount(); ++e) {
+    const Mat12 k = model_.beamStiffness(e, BeamTangent::material);
+    const int base = kNode * e;
+    for (int j = 0; j < 12; ++j)
+      for (int i = j; i < 12; ++i) a_.add(base + i, base + j, 0.5 * (k(i, j) + k(j, i)));
   }
-  ldlt_.factorize(a_);
-  if (ldlt_.info() != Eigen::Success)
-    return makeError("needle: the system matrix cannot be factorised (is the needle base regularised?)");
-  Eigen::VectorXd b = externalForce.size() == dofCount() ? externalForce : Eigen::VectorXd::Zero(dofCount());
-  model_.addForce(b);
-  xFree = ldlt_.solve(b);
+  for (int d = 0; d < kNode; ++d) a_.add(d, d, kn_);
+  if (Status st = a_.factorize(); !st)
+    return makeError("needle: the system matrix cannot be factorised (is the needle base regularised?): " + st.error());
+  xFree = externalForce.size() == dofCount() ? externalForce : Eigen::VectorXd::Zero(dofCount());
+  model_.addForce(xFree);
+  a_.solveInPlace(xFree);
   if (!xFree.allFinite()) return makeError("needle: the free motion is not finite");
   return {};
+}
+
+void NeedleSystem::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {
+  work_ = b;
+  a_.solveInPlace(work_);
+  x = work_;
 }
 
 }  // namespace needlesteer::engine

@@ -62,6 +62,8 @@ class CorotationalBeamModel {
   // Adds the tangent stiffness −∂f/∂x (eq. 11) with rows/columns shifted by dofOffset.
   void addStiffness(std::vector<Eigen::Triplet<double>>& triplets, BeamTangent tangent = BeamTangent::full,
                     int dofOffset = 0) const;
+  // Beam e's 12×12 part of it, on the DoFs of its nodes e and e + 1 (6e .. 6e + 11).
+  Mat12 beamStiffness(int e, BeamTangent tangent = BeamTangent::full) const;
   // Elastic energy ½ Σ dᵀ K d of the natural deformations d.
   double strainEnergy() const;
 

@@ -1,9 +1,9 @@
 #pragma once
 // The needle's linear system of one damped Newton step (paper eq. 11, 13, 16): A_n = M_n + R K Rᵀ,
-// M_n = k_n on the base node's six DoFs (the base is held by the robot through H_χ), solved directly
-// (the needle's matrix is block tridiagonal: a sparse LDLᵀ costs next to nothing).
-#include <Eigen/SparseCholesky>
-
+// M_n = k_n on the base node's six DoFs (the base is held by the robot through H_χ), solved directly.
+// Each beam couples two consecutive nodes, so A_n is a band matrix of half-bandwidth 11: it is
+// assembled into the band and factorised there (banded_cholesky.hpp).
+#include "needlesteer/engine/banded_cholesky.hpp"
 #include "needlesteer/engine/corotational_beam_model.hpp"
 
 namespace needlesteer::engine {
@@ -21,15 +21,13 @@ class NeedleSystem {
   // x_free = A_n⁻¹ (f_e + f_ext) (eq. 16 with λ = 0).
   Status freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree);
   // X = A_n⁻¹ B with the factorisation of the last free motion.
-  void solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const { x = ldlt_.solve(b); }
+  void solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const;
 
  private:
   CorotationalBeamModel model_;
   double kn_ = 1.0;
-  std::vector<Eigen::Triplet<double>> triplets_;
-  Eigen::SparseMatrix<double> a_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
-  bool analysed_ = false;
+  BandedCholesky a_;
+  mutable BandedCholesky::RowMajor work_;  // solve()'s right-hand sides, row-major
 };
 
 }  // namespace needlesteer::engine
