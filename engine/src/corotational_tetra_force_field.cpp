@@ -216,6 +216,11 @@ void CorotationalTetraForceField::updateRotations(const Positions& x) {
   }
 }
 
+void CorotationalTetraForceField::copyRotations(std::vector<Mat3>& out) const {
+  out.resize(elements_.size());
+  for (size_t e = 0; e < elements_.size(); ++e) out[e] = elements_[e].rotation;
+}
+
 std::vector<Mat3> CorotationalTetraForceField::rotations() const {
   std::vector<Mat3> r;
   r.reserve(elements_.size());

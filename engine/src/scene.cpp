@@ -128,9 +128,9 @@ Result<StepReport> Scene::step() {
 }
 
 Result<StepReport> Scene::attemptStep() {
-  const SceneState before = saveState();
+  saveStateInto(rollback_);
   auto fail = [&](const std::string& why) -> Result<StepReport> {
-    (void)restoreState(before);
+    (void)restoreState(rollback_);
     return makeError("simulation step rolled back: " + why);
   };
   StepReport report;
@@ -171,7 +171,18 @@ Result<StepReport> Scene::attemptStep() {
 }
 
 SceneState Scene::saveState() const {
-  return {tissue_->positions(), tissue_->rotations(), needle_->model().saveState(), insertion_->saveState(), base_.target(), lambda_};
+  SceneState s;
+  saveStateInto(s);
+  return s;
+}
+
+void Scene::saveStateInto(SceneState& s) const {
+  s.tissue = tissue_->positions();
+  tissue_->copyRotations(s.tissueRotations);
+  s.needle = needle_->model().saveState();
+  s.insertion = insertion_->saveState();
+  s.robot = base_.target();
+  s.lambda = lambda_;
 }
 
 Status Scene::restoreState(const SceneState& s) {

@@ -46,6 +46,7 @@ class CorotationalTetraForceField {
   // The rotations are part of the simulation state: updateRotations() warm-starts from them, so a
   // restored scene must restore them too to replay bit for bit.
   std::vector<Mat3> rotations() const;
+  void copyRotations(std::vector<Mat3>& out) const;  // the same into out, reusing its storage
   Status setRotations(const std::vector<Mat3>& rotations);
 
   // f += restoring elastic force -R K0 (R^T x_e - x0_e) per element, with the stored rotations (eq. 4).

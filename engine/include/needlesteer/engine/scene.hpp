@@ -109,11 +109,14 @@ class Scene {
   int baseRow() const { return baseRow_; }
 
   SceneState saveState() const;
+  // The same into s, reusing its storage (every step keeps one to roll back to: 2592 rotations).
+  void saveStateInto(SceneState& s) const;
   Status restoreState(const SceneState& state);
 
  private:
   Scene() = default;
   Result<StepReport> attemptStep();
+  SceneState rollback_;  // attemptStep()'s state before the step
 
   std::unique_ptr<TissueSystem> tissue_;
   std::unique_ptr<NeedleSystem> needle_;

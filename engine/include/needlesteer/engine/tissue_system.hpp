@@ -36,6 +36,7 @@ class TissueSystem {
   const Eigen::Matrix3Xd& positions() const { return x_; }
   void setPositions(const Eigen::Matrix3Xd& x) { x_ = x; }
   std::vector<Mat3> rotations() const { return field_.rotations(); }
+  void copyRotations(std::vector<Mat3>& out) const { field_.copyRotations(out); }
   Status setRotations(const std::vector<Mat3>& r) { return field_.setRotations(r); }
   bool isFixed(int node) const { return fixed_[static_cast<size_t>(node)] != 0; }
   // The regularisation M_v of eq. 11: k_v on the DoFs of the given nodes (0 elsewhere).
