@@ -214,6 +214,7 @@ Status GaussSeidelSolver::prepare(const Eigen::MatrixXd& W, std::vector<Constrai
 
 void GaussSeidelSolver::prepareDirect() {
   direct_ = false;
+  reduced_.direct = false;
   const auto linear = [](const ConstraintBlock& b) {
     return b.law == ConstraintLaw::Bilateral || b.law == ConstraintLaw::Sliding;
   };
@@ -230,43 +231,80 @@ void GaussSeidelSolver::prepareDirect() {
         b.friction * data_[k].inverse.block<1, 3>(0, 0) * W_.middleRows<3>(b.firstRow);
     M(b.firstRow, b.firstRow) += 1.0 - b.friction;
   }
-  lu_.compute(M);
-  // A singular (over-constrained) set keeps the iterative path, which handles consistent violations.
-  direct_ = lu_.rcond() > 1e-13;
   rhs_.resize(W_.rows());
+  // A singular (over-constrained) set keeps the iterative path, which handles consistent violations.
+  if (settings_.eliminateBilateral && eliminateBilateral()) {
+    Reduced& r = reduced_;  // M's bilateral rows are W's: only its sliding rows N differ
+    r.otherToLinear = M(r.otherRows, r.linearRows);
+    Eigen::MatrixXd schur = M(r.otherRows, r.otherRows);
+    schur.noalias() -= r.otherToLinear * r.coupling;
+    r.schur.compute(schur);
+    r.direct = direct_ = r.schur.rcond() > 1e-13;
+    r.linearFree.resize(Index(r.linearRows.size()));
+    r.delta.resize(Index(r.otherRows.size()));
+    r.lambda.resize(Index(r.otherRows.size()));
+    return;
+  }
+  lu_.compute(M);
+  direct_ = lu_.rcond() > 1e-13;
+}
+
+bool GaussSeidelSolver::eliminateBilateral() {
+  Reduced& r = reduced_;
+  r.linearRows.clear();
+  r.otherRows.clear();
+  for (const ConstraintBlock& b : blocks_) {
+    auto& rows = b.law == ConstraintLaw::Bilateral ? r.linearRows : r.otherRows;
+    for (int i = 0; i < b.rows; ++i) rows.push_back(b.firstRow + i);
+  }
+  if (r.linearRows.empty() || r.otherRows.empty()) return false;
+  const Eigen::LLT<Eigen::MatrixXd> llt(W_(r.linearRows, r.linearRows));
+  // An over-constrained (singular) bilateral set keeps the other paths, which tolerate it.
+  if (llt.info() != Eigen::Success) return false;
+  r.linearFactor = llt.matrixL();
+  const Eigen::VectorXd d = r.linearFactor.diagonal();
+  if (!(d.minCoeff() > 1e-6 * d.maxCoeff())) return false;
+  r.coupling = W_(r.linearRows, r.otherRows);
+  solveLinear(r.linearFactor, r.coupling);
+  return true;
+}
+
+void GaussSeidelSolver::solveDirect(const Eigen::VectorXd& rhs, Eigen::VectorXd& lambda) {
+  lambda.resize(rhs.size());
+  if (!reduced_.direct) {
+    lambda = lu_.solve(rhs);
+    return;
+  }
+  Reduced& r = reduced_;
+  r.linearFree = rhs(r.linearRows);
+  solveLinear(r.linearFactor, r.linearFree);  // y = W_LL⁻¹ rhs_L
+  r.delta = rhs(r.otherRows);
+  r.delta.noalias() -= r.otherToLinear * r.linearFree;
+  r.lambda = r.schur.solve(r.delta);  // λ_N
+  lambda(r.otherRows) = r.lambda;
+  r.linearFree.noalias() -= r.coupling * r.lambda;  // λ_L = y − W_LL⁻¹ W_LN λ_N
+  lambda(r.linearRows) = r.linearFree;
 }
 
 void GaussSeidelSolver::prepareReduced(double epsilon) {
   Reduced& r = reduced_;
   r.active = false;
   if (!settings_.eliminateBilateral || direct_ || W_.rows() == 0) return;
-  r.linearRows.clear();
-  r.contactRows.clear();
   r.blocks.clear();
+  int contactRows = 0;
   for (const ConstraintBlock& b : blocks_) {
     if (b.law == ConstraintLaw::Sliding) return;  // the sliding law is not symmetric: iterate on all
-    const bool bilateral = b.law == ConstraintLaw::Bilateral;
-    auto& rows = bilateral ? r.linearRows : r.contactRows;
-    if (!bilateral) {
-      ConstraintBlock c = b;
-      c.firstRow = static_cast<int>(r.contactRows.size());
-      r.blocks.push_back(c);
-    }
-    for (int i = 0; i < b.rows; ++i) rows.push_back(b.firstRow + i);
+    if (b.law == ConstraintLaw::Bilateral) continue;
+    ConstraintBlock c = b;
+    c.firstRow = contactRows;
+    contactRows += b.rows;
+    r.blocks.push_back(c);
   }
-  if (r.linearRows.empty() || r.contactRows.empty()) return;
-  const Index nl = Index(r.linearRows.size()), nc = Index(r.contactRows.size());
-  const Eigen::LLT<Eigen::MatrixXd> llt(W_(r.linearRows, r.linearRows));
-  // An over-constrained (singular) bilateral set keeps the plain iteration, which tolerates it.
-  if (llt.info() != Eigen::Success) return;
-  r.linearFactor = llt.matrixL();
-  const Eigen::VectorXd d = r.linearFactor.diagonal();
-  if (!(d.minCoeff() > 1e-6 * d.maxCoeff())) return;
-  r.contactToLinear = W_(r.contactRows, r.linearRows);
-  r.coupling = r.contactToLinear.transpose();
-  solveLinear(r.linearFactor, r.coupling);
-  r.W = W_(r.contactRows, r.contactRows);
-  r.W.noalias() -= r.contactToLinear * r.coupling;
+  if (!eliminateBilateral()) return;
+  const Index nl = Index(r.linearRows.size()), nc = Index(r.otherRows.size());
+  r.otherToLinear = W_(r.otherRows, r.linearRows);
+  r.W = W_(r.otherRows, r.otherRows);
+  r.W.noalias() -= r.otherToLinear * r.coupling;
   r.W = (0.5 * (r.W + r.W.transpose())).eval();
   r.data.assign(r.blocks.size(), BlockData{});
   for (std::size_t k = 0; k < r.blocks.size(); ++k) {
@@ -288,15 +326,15 @@ bool GaussSeidelSolver::solveReduced(const Eigen::VectorXd& deltaFree, Eigen::Ve
   r.deltaLinear = deltaFree(r.linearRows);
   r.linearFree = r.deltaLinear;
   solveLinear(r.linearFactor, r.linearFree);  // W_LL⁻¹ δ_L
-  r.delta = deltaFree(r.contactRows);
-  r.delta.noalias() -= r.contactToLinear * r.linearFree;  // δ̃
-  r.lambda = lambda(r.contactRows);                        // the warm start
+  r.delta = deltaFree(r.otherRows);
+  r.delta.noalias() -= r.otherToLinear * r.linearFree;  // δ̃
+  r.lambda = lambda(r.otherRows);                        // the warm start
   bool finite = true;
   bool converged = false;
   for (int it = 0; it < settings_.maxIterations && finite && !converged; ++it)
     converged = sweep(r.W, r.blocks, r.data, r.delta, r.lambda, finite) <= 0.1 * settings_.tolerance;
   if (!converged || !finite) return false;
-  lambda(r.contactRows) = r.lambda;
+  lambda(r.otherRows) = r.lambda;
   Eigen::VectorXd linear = -r.linearFree;
   linear.noalias() -= r.coupling * r.lambda;  // λ_L = −W_LL⁻¹ (δ_L + W_LN λ_N)
   lambda(r.linearRows) = linear;
@@ -392,8 +430,7 @@ Result<SolveReport> GaussSeidelSolver::solve(const Eigen::VectorXd& deltaFree, E
       rhs_(b.firstRow) =
           -b.friction * data_[k].inverse.block<1, 3>(0, 0).dot(deltaFree.segment<3>(b.firstRow));
     }
-    lambda.resize(n);
-    lambda = lu_.solve(rhs_);  // then one sweep measures (and polishes) it
+    solveDirect(rhs_, lambda);  // then one sweep measures (and polishes) it
   } else {
     if (!settings_.warmStart || lambda.size() != n) {
       lambda.setZero(n);

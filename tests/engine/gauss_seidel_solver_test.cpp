@@ -267,6 +267,14 @@ TEST(ConstraintSolver, DirectPathEqualsGaussSeidelFixedPoint) {
   const Eigen::VectorXd b = solveOrFail(direct, W, blocks, deltaFree);
   ASSERT_TRUE(direct.direct());
   EXPECT_LT(relativeError(b, a), 1e-9);
+  // The bilateral rows eliminated (the default) or the whole system's LU: the same solution.
+  ne::GaussSeidelSettings wholeLu = direct.settings();
+  wholeLu.eliminateBilateral = false;
+  ne::GaussSeidelSolver whole(wholeLu);
+  const Eigen::VectorXd c = solveOrFail(whole, W, blocks, deltaFree);
+  ASSERT_TRUE(whole.direct());
+  EXPECT_LT(relativeError(c, a), 1e-9);
+  EXPECT_LT(relativeError(b, c), 1e-12);
   Eigen::VectorXd again = Eigen::VectorXd::Constant(n, 123.0);  // the direct path ignores the warm start
   const auto report = direct.solve(deltaFree, again);
   ASSERT_TRUE(report.ok());

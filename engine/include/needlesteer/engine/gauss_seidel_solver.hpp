@@ -20,6 +20,9 @@
 // the Schur complement W̃ = W_NN − W_NL W_LL⁻¹ W_LN and δ̃ = δ_N − W_NL W_LL⁻¹ δ_L. Gauss-Seidel then
 // iterates on the contact blocks alone (a few sweeps: the stiff needle, which couples the base to
 // the tip, is inside W̃), and the verifying sweeps on the whole problem follow as on the direct path.
+// The direct path eliminates its bilateral rows the same way: a Cholesky factor of W_LL and the LU of
+// the Schur complement on the sliding rows instead of the LU of the whole system (about half the
+// work at the end of an insertion: 81 bilateral rows, 36 sliding).
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <vector>
@@ -104,21 +107,28 @@ class GaussSeidelSolver {
     Eigen::Vector2d tangentCompliance = Eigen::Vector2d::Zero();
   };
 
-  // The contact rows after the elimination of the bilateral ones (see the header comment).
+  // The other rows N after the elimination of the bilateral ones L (see the header comment): the
+  // contacts (Gauss-Seidel on W̃), or on the direct path the sliding rows (the Schur complement's LU).
   struct Reduced {
-    bool active = false;
-    std::vector<Eigen::Index> linearRows, contactRows;  // L and N, in the order of W
-    Eigen::MatrixXd linearFactor;                       // L of W_LL = L Lᵀ
-    Eigen::MatrixXd coupling;                           // W_LL⁻¹ W_LN
-    Eigen::MatrixXd contactToLinear;                    // W_NL
-    Eigen::MatrixXd W;                                  // W̃
-    std::vector<ConstraintBlock> blocks;                // the contact blocks, rows renumbered in N
+    bool active = false;  // contacts
+    bool direct = false;  // the direct path
+    std::vector<Eigen::Index> linearRows, otherRows;  // L and N, in the order of W
+    Eigen::MatrixXd linearFactor;                     // L of W_LL = L Lᵀ
+    Eigen::MatrixXd coupling;                         // W_LL⁻¹ W_LN
+    Eigen::MatrixXd otherToLinear;                    // W_NL (contacts) or M_NL (direct)
+    Eigen::MatrixXd W;                                // W̃ (contacts)
+    Eigen::PartialPivLU<Eigen::MatrixXd> schur;       // M_NN − M_NL W_LL⁻¹ W_LN (direct)
+    std::vector<ConstraintBlock> blocks;              // the contact blocks, rows renumbered in N
     std::vector<BlockData> data;
     Eigen::VectorXd deltaLinear, linearFree, delta, lambda;
   };
 
   void prepareDirect();
   void prepareReduced(double epsilon);
+  // Splits the rows into L (the bilateral blocks) and N (the others), factorises W_LL and forms
+  // W_LL⁻¹ W_LN; false when either set is empty or W_LL is not clearly positive definite.
+  bool eliminateBilateral();
+  void solveDirect(const Eigen::VectorXd& rhs, Eigen::VectorXd& lambda);
   // Runs the reduced iteration and sets λ (both parts) from it; false if it did not converge.
   bool solveReduced(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda);
   static double sweep(const Eigen::MatrixXd& W, const std::vector<ConstraintBlock>& blocks,
