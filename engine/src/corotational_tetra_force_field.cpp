@@ -168,20 +168,33 @@ Mat3 CorotationalTetraForceField::deformationGradient(const Element& el, const P
 
 Mat3 CorotationalTetraForceField::localStress(const Element& el, const Positions& x) const {
   const Mat3 g = el.rotation.transpose() * deformationGradient(el, x);  // R^T F = I + grad of R^T x - x0
-  const Mat3 eps = 0.5 * (g + g.transpose()) - Mat3::Identity();
+  return stressOfStretch(el, 0.5 * (g + g.transpose()));
+}
+
+Mat3 CorotationalTetraForceField::stressOfStretch(const Element& el, const Mat3& stretch) {
+  const Mat3 eps = stretch - Mat3::Identity();
   return el.lambda * eps.trace() * Mat3::Identity() + 2.0 * el.mu * eps;
+}
+
+void CorotationalTetraForceField::addElementForce(const Element& el, const Mat3& localStress,
+                                                  Eigen::Ref<Eigen::VectorXd> f) {
+  // K0 (R^T x_e - x0_e) = V B^T D B u = V sigma grad N_a per node: the same product as eq. (4) without
+  // the 12x12 matrix, since B u is the linear strain sym(R^T F) - I of the co-rotated displacement.
+  const Mat34 fe = -el.volume * (el.rotation * localStress) * el.grad;
+  for (int a = 0; a < 4; ++a) f.segment<3>(3 * el.nodes[static_cast<size_t>(a)]) += fe.col(a);
 }
 
 void CorotationalTetraForceField::updateRotations(const Positions& x) {
   assert(x.cols() == nodeCount());
   invertedCount_ = 0;
-  // Four elements at a time from their previous rotations (polar_rotations.hpp); an element that is
+  // A few elements at a time from their previous rotations (polar_rotations.hpp); an element that is
   // inverted, or that the batch leaves unconverged, goes through the polar iteration, then the SVD.
+  constexpr int kBatch = kPolarLanes;
   const int n = elementCount();
-  for (int first = 0; first < n; first += 4) {
-    const int count = std::min(4, n - first);
-    Mat3 f[4], r[4], stretch[4];
-    bool near[4] = {false, false, false, false};
+  for (int first = 0; first < n; first += kBatch) {
+    const int count = std::min(kBatch, n - first);
+    Mat3 f[kBatch], r[kBatch], stretch[kBatch];
+    bool near[kBatch] = {};
     for (int k = 0; k < count; ++k) {
       const Element& el = elements_[static_cast<size_t>(first + k)];
       f[k] = deformationGradient(el, x);
@@ -223,8 +236,7 @@ void CorotationalTetraForceField::copyRotations(std::vector<Mat3>& out) const {
 
 std::vector<Mat3> CorotationalTetraForceField::rotations() const {
   std::vector<Mat3> r;
-  r.reserve(elements_.size());
-  for (const auto& el : elements_) r.push_back(el.rotation);
+  copyRotations(r);
   return r;
 }
 
@@ -238,23 +250,13 @@ Status CorotationalTetraForceField::setRotations(const std::vector<Mat3>& rotati
 
 void CorotationalTetraForceField::addForce(const Positions& x, Eigen::Ref<Eigen::VectorXd> f) const {
   assert(x.cols() == nodeCount() && f.size() == dofCount());
-  // K0 (R^T x_e - x0_e) = V B^T D B u = V sigma grad N_a per node: the same product as eq. (4) without
-  // the 12x12 matrix, since B u is the linear strain sym(R^T F) - I of the co-rotated displacement.
-  for (const auto& el : elements_) {
-    const Mat34 fe = -el.volume * (el.rotation * localStress(el, x)) * el.grad;
-    for (int a = 0; a < 4; ++a) f.segment<3>(3 * el.nodes[static_cast<size_t>(a)]) += fe.col(a);
-  }
+  for (const auto& el : elements_) addElementForce(el, localStress(el, x), f);
 }
 
 void CorotationalTetraForceField::addForceAtLastRotations(Eigen::Ref<Eigen::VectorXd> f) const {
   assert(f.size() == dofCount());
-  // As addForce(), with ε = sym(RᵀF) − I from updateRotations() instead of from x again.
-  for (const auto& el : elements_) {
-    const Mat3 eps = el.stretch - Mat3::Identity();
-    const Mat3 sigma = el.lambda * eps.trace() * Mat3::Identity() + 2.0 * el.mu * eps;
-    const Mat34 fe = -el.volume * (el.rotation * sigma) * el.grad;
-    for (int a = 0; a < 4; ++a) f.segment<3>(3 * el.nodes[static_cast<size_t>(a)]) += fe.col(a);
-  }
+  // As addForce(), with sym(RᵀF) from updateRotations() instead of from x again.
+  for (const auto& el : elements_) addElementForce(el, stressOfStretch(el, el.stretch), f);
 }
 
 void CorotationalTetraForceField::addStiffness(std::vector<Eigen::Triplet<double>>& triplets, double scale,

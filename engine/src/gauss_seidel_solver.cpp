@@ -281,8 +281,13 @@ void GaussSeidelSolver::solveDirect(const Eigen::VectorXd& rhs, Eigen::VectorXd&
   r.delta = rhs(r.otherRows);
   r.delta.noalias() -= r.otherToLinear * r.linearFree;
   r.lambda = r.schur.solve(r.delta);  // λ_N
+  backSubstitute(lambda);
+}
+
+void GaussSeidelSolver::backSubstitute(Eigen::VectorXd& lambda) {
+  Reduced& r = reduced_;  // λ_L = y − W_LL⁻¹ W_LN λ_N, with y = W_LL⁻¹ (right-hand side of L) in linearFree
   lambda(r.otherRows) = r.lambda;
-  r.linearFree.noalias() -= r.coupling * r.lambda;  // λ_L = y − W_LL⁻¹ W_LN λ_N
+  r.linearFree.noalias() -= r.coupling * r.lambda;
   lambda(r.linearRows) = r.linearFree;
 }
 
@@ -314,7 +319,6 @@ void GaussSeidelSolver::prepareReduced(double epsilon) {
     if (!(ldlt.vectorD().minCoeff() >= epsilon)) return;  // a rigid contact: leave it to the plain path
     fillBlockData(Wbb, ldlt, r.data[k]);
   }
-  r.deltaLinear.resize(nl);
   r.linearFree.resize(nl);
   r.delta.resize(nc);
   r.lambda.resize(nc);
@@ -323,21 +327,17 @@ void GaussSeidelSolver::prepareReduced(double epsilon) {
 
 bool GaussSeidelSolver::solveReduced(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda) {
   Reduced& r = reduced_;
-  r.deltaLinear = deltaFree(r.linearRows);
-  r.linearFree = r.deltaLinear;
-  solveLinear(r.linearFactor, r.linearFree);  // W_LL⁻¹ δ_L
+  r.linearFree = -deltaFree(r.linearRows);
+  solveLinear(r.linearFactor, r.linearFree);  // y = −W_LL⁻¹ δ_L
   r.delta = deltaFree(r.otherRows);
-  r.delta.noalias() -= r.otherToLinear * r.linearFree;  // δ̃
+  r.delta.noalias() += r.otherToLinear * r.linearFree;  // δ̃ = δ_N − W_NL W_LL⁻¹ δ_L
   r.lambda = lambda(r.otherRows);                        // the warm start
   bool finite = true;
   bool converged = false;
   for (int it = 0; it < settings_.maxIterations && finite && !converged; ++it)
     converged = sweep(r.W, r.blocks, r.data, r.delta, r.lambda, finite) <= 0.1 * settings_.tolerance;
   if (!converged || !finite) return false;
-  lambda(r.otherRows) = r.lambda;
-  Eigen::VectorXd linear = -r.linearFree;
-  linear.noalias() -= r.coupling * r.lambda;  // λ_L = −W_LL⁻¹ (δ_L + W_LN λ_N)
-  lambda(r.linearRows) = linear;
+  backSubstitute(lambda);  // λ_L = −W_LL⁻¹ (δ_L + W_LN λ_N)
   return true;
 }
 

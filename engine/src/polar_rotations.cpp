@@ -5,9 +5,9 @@
 namespace needlesteer::engine {
 namespace {
 
-// Four doubles, one per lane, and the matching lane mask (all bits set where true). GCC's vector
-// extensions: elementwise arithmetic and comparisons, a ? b : c per lane.
-constexpr int kLanes = 2;  // SSE2, the baseline of x86-64: two doubles a register
+// A double per lane, and the matching lane mask (all bits set where true). GCC's vector extensions:
+// elementwise arithmetic and comparisons, a ? b : c per lane.
+constexpr int kLanes = kPolarLanes;
 typedef double Lanes __attribute__((vector_size(8 * kLanes)));
 typedef long long Mask __attribute__((vector_size(8 * kLanes)));
 
@@ -38,9 +38,14 @@ inline void select(const Mask& where, const Mat3Lanes& yes, Mat3Lanes& into) {
     for (int j = 0; j < 3; ++j) into.m[i][j] = where ? yes.m[i][j] : into.m[i][j];
 }
 
+static_assert(kLanes == 2, "anyLane() and the constants of polarRotationsNear() are written for two lanes");
 inline bool anyLane(const Mask& m) { return (m[0] | m[1]) != 0; }
 
-unsigned lanesNear(const Mat3* f, Mat3* r, int count, Mat3* s) {
+}  // namespace
+
+unsigned polarRotationsNear(const Mat3* f, Mat3* r, int count, Mat3* s) {
+  count = std::clamp(count, 0, kLanes);
+  if (count == 0) return 0;
   Mat3Lanes F, R, G, dR, next;
   load(f, count, F);
   load(r, count, R);
@@ -96,20 +101,10 @@ unsigned lanesNear(const Mat3* f, Mat3* r, int count, Mat3* s) {
     converged |= 1u << k;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) r[k](i, j) = R.m[i][j][k];
-    if (s)  // G = RᵀF of the last rotation (its skew part is at rounding)
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) s[k](i, j) = 0.5 * (G.m[i][j][k] + G.m[j][i][k]);
+    // G = RᵀF of the last rotation (its skew part is at rounding)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) s[k](i, j) = 0.5 * (G.m[i][j][k] + G.m[j][i][k]);
   }
-  return converged;
-}
-
-}  // namespace
-
-unsigned polarRotationsNear(const Mat3* f, Mat3* r, int count, Mat3* s) {
-  count = std::min(count, 4);
-  unsigned converged = 0;
-  for (int first = 0; first < count; first += kLanes)
-    converged |= lanesNear(f + first, r + first, std::min(kLanes, count - first), s ? s + first : nullptr) << first;
   return converged;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Polar rotations of deformation gradients, four elements at a time, by Newton's method on the
+// Polar rotations of deformation gradients, two elements at a time, by Newton's method on the
 // rotation itself (CorotationalTetraForceField::updateRotations, eq. (11) of the paper needs R_e of
 // every tetrahedron at every step).
 //
@@ -13,18 +13,21 @@
 // the Hessian of tr(RᵀF) on the rotations: positive definite at the polar rotation while det F > 0,
 // which is how a lane knows it converged to that fixed point and not to another.
 //
-// Four lanes run side by side in a vector type: the iterations are a chain of dependent divisions, and
-// four independent chains keep the processor busy where one leaves it waiting.
+// The lanes run side by side in one SSE2 register (x86-64's baseline): the iterations are a chain of
+// dependent divisions, and independent chains keep the processor busy where one leaves it waiting.
+// (Four lanes in a 32-byte vector without AVX spilled to the stack and gained little.)
 #include "needlesteer/engine/types.hpp"
 
 namespace needlesteer::engine {
 
-// For each lane k < count (1 to 4): f[k] a deformation gradient with det > 0, r[k] a rotation near its
-// polar rotation, replaced by that rotation (to |ω| < 1e-8, whose error, O(|ω|²), is at rounding),
-// and, if s is not null, s[k] = sym(RᵀF) with that rotation (the stretch the elastic force needs).
+constexpr int kPolarLanes = 2;
+
+// For each lane k < count (1 to kPolarLanes): f[k] a deformation gradient with det > 0, r[k] a
+// rotation near its polar rotation, replaced by that rotation (to |ω| < 1e-8, whose error, O(|ω|²), is
+// at rounding), and s[k] = sym(RᵀF) with that rotation (the stretch the elastic force needs).
 // Returns the bit mask of the lanes that converged. A lane fails, and keeps r[k] unchanged, when its
 // Hessian is not clearly positive definite, when an iteration would turn it by more than 0.1 rad, or
 // after 6 iterations: the caller then uses a method that starts from nothing.
-unsigned polarRotationsNear(const Mat3* f, Mat3* r, int count, Mat3* s = nullptr);
+unsigned polarRotationsNear(const Mat3* f, Mat3* r, int count, Mat3* s);
 
 }  // namespace needlesteer::engine

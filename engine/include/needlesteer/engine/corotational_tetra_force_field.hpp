@@ -85,6 +85,9 @@ class CorotationalTetraForceField {
   CorotationalTetraForceField() = default;
   Mat3 deformationGradient(const Element& el, const Positions& x) const;
   Mat3 localStress(const Element& el, const Positions& x) const;  // D(sym(R^T F) - I), rest frame
+  static Mat3 stressOfStretch(const Element& el, const Mat3& stretch);  // D(stretch - I)
+  // f += the element's share of eq. (4) for its co-rotated (rest-frame) stress.
+  static void addElementForce(const Element& el, const Mat3& localStress, Eigen::Ref<Eigen::VectorXd> f);
 
   TetMesh rest_;
   std::vector<Element> elements_;

@@ -120,7 +120,7 @@ class GaussSeidelSolver {
     Eigen::PartialPivLU<Eigen::MatrixXd> schur;       // M_NN − M_NL W_LL⁻¹ W_LN (direct)
     std::vector<ConstraintBlock> blocks;              // the contact blocks, rows renumbered in N
     std::vector<BlockData> data;
-    Eigen::VectorXd deltaLinear, linearFree, delta, lambda;
+    Eigen::VectorXd linearFree, delta, lambda;  // work: W_LL⁻¹ (rhs of L), δ̃ or rhs of N, λ_N
   };
 
   void prepareDirect();
@@ -129,6 +129,8 @@ class GaussSeidelSolver {
   // W_LL⁻¹ W_LN; false when either set is empty or W_LL is not clearly positive definite.
   bool eliminateBilateral();
   void solveDirect(const Eigen::VectorXd& rhs, Eigen::VectorXd& lambda);
+  // λ from λ_N (reduced_.lambda) and y (reduced_.linearFree), for both uses of Reduced.
+  void backSubstitute(Eigen::VectorXd& lambda);
   // Runs the reduced iteration and sets λ (both parts) from it; false if it did not converge.
   bool solveReduced(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda);
   static double sweep(const Eigen::MatrixXd& W, const std::vector<ConstraintBlock>& blocks,
