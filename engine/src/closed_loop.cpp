@@ -181,6 +181,12 @@ Status applyOverride(Scenario& s, const std::string& key, const std::string& val
     }
     return {};
   }
+  if (key == "controller.jacobian_markers") {
+    auto m = parseJacobianMarkers(value);
+    if (!m) return badValue(key, value, "must be held or forces");
+    s.jacobianMarkers = *m;
+    return {};
+  }
   if (key.rfind("controller.", 0) == 0) {
     return withFullKey(applyOverride(s.controller, key.substr(11), value), key.substr(11), key);
   }
@@ -316,6 +322,7 @@ struct Loop {
     ctlScene.emplace(std::move(*c));
     set.eta = scenario.eta;
     set.maxSpeed = scenario.maxSpeed;
+    set.markers = scenario.jacobianMarkers;
     set.space = space;
     auto k = InverseController::create(*ctlScene, std::move(*ct), set);
     if (!k) return makeError("controller: " + k.error());

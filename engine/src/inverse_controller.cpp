@@ -29,6 +29,13 @@ const char* toString(ControllerStatus s) {
 }
 
 const char* toString(JacobianSpace s) { return s == JacobianSpace::constraint ? "constraint" : "motion"; }
+const char* toString(JacobianMarkers m) { return m == JacobianMarkers::held ? "held" : "forces"; }
+
+std::optional<JacobianMarkers> parseJacobianMarkers(const std::string& name) {
+  if (name == "held") return JacobianMarkers::held;
+  if (name == "forces") return JacobianMarkers::forces;
+  return std::nullopt;
+}
 
 Status InverseControllerSettings::validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
@@ -140,11 +147,32 @@ Result<Jacobian4x6> InverseController::constraintSpaceJacobian() {
   Jacobian4x6 j;
   lastSolveMs_ = 0;
   lastSolves_ = 0;
+  const int obs = s.observationRow();
+  const bool forces = settings_.markers == JacobianMarkers::forces && obs < s.rows().rows();
+  if (forces) {
+    const Eigen::MatrixXd& w = s.compliance();
+    std::vector<ConstraintBlock> blocks;
+    for (const auto& b : s.rows().blocks())
+      if (b.firstRow < obs) blocks.push_back(b);
+    if (Status st = freeMarkers_.prepare(w.topLeftCorner(obs, obs), std::move(blocks)); !st)
+      return makeError("controller: constraint problem without the markers: " + st.error());
+  }
   for (int i = 0; i < 6; ++i) {
     deltaFree_.segment<6>(row) = base.violation(prev, perturbed(s.robotPose(), i));  // line 9
     lambda_ = s.lambda();                                           // same warm start as the step
     const auto t0 = Clock::now();
-    auto solved = s.solveConstraints(deltaFree_, lambda_);          // line 10, same W
+    Result<SolveReport> solved = SolveReport{};
+    if (forces) {
+      const Eigen::MatrixXd& w = s.compliance();
+      const int n = s.rows().rows();
+      reducedFree_.noalias() = w.topRightCorner(obs, n - obs) * lambda_.tail(n - obs);
+      reducedFree_ += deltaFree_.head(obs);
+      reducedLambda_ = lambda_.head(obs);
+      solved = freeMarkers_.solve(reducedFree_, reducedLambda_);
+      lambda_.head(obs) = reducedLambda_;
+    } else {
+      solved = s.solveConstraints(deltaFree_, lambda_);             // line 10, same W
+    }
     lastSolveMs_ += msSince(t0);
     ++lastSolves_;
     if (!solved) return makeError("controller: constraint solve of perturbation " + std::to_string(i) + ": " + solved.error());
@@ -161,12 +189,29 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
   Jacobian4x6 j;
   Vec4 ei[6];
   std::string failure;
+  // JacobianMarkers::forces: the perturbed steps without H_Ω, its last forces λ_Ω applied as the
+  // constant nodal loads H_Ωᵀ λ_Ω (the same linear system as the constraint-space re-solve).
+  const int obs = s.observationRow(), rows = s.rows().rows();
+  const bool forces = settings_.markers == JacobianMarkers::forces && obs < rows;
+  const std::vector<Vec3> observed = s.observations().observations();
+  const Eigen::VectorXd loads = s.tissueLoads();
+  if (forces) {
+    const auto hv = s.rows().tissueJacobian(s.tissue().dofCount());
+    Eigen::VectorXd f = hv.bottomRows(rows - obs).transpose() * s.lambda().tail(rows - obs);
+    if (loads.size() == f.size()) f += loads;
+    s.setTissueLoads(std::move(f));
+    s.setObservations({});
+  }
   for (int i = 0; i < 6 && failure.empty(); ++i) {
     if (Status st = s.restoreState(*prevFull_); !st) return makeError(st.error());
     s.setRobotPose(perturbed(pose, i));
     auto r = s.step();
     if (!r) failure = "controller: motion-space step of perturbation " + std::to_string(i) + ": " + r.error();
     else ei[i] = objective();
+  }
+  if (forces) {
+    s.setTissueLoads(loads);
+    s.setObservations(observed);
   }
   // Back to p̄ and X: the same step again restores the state and the linearisation.
   if (Status st = s.restoreState(*prevFull_); !st) return makeError(st.error());

@@ -54,6 +54,7 @@ void Scene::buildConstraintJacobian() {
   baseRow_ = base_.define(rows_, ctx);
   insertion_->define(rows_, ctx);
   observations_->bind(tissue_->positions(), bindDistance_);
+  observationRow_ = rows_.rows();
   observations_->define(rows_, tissue_->positions(), tissueFree_);
 }
 

@@ -51,7 +51,7 @@ Kind kindOf(const std::string& fullKey) {
   for (const char* side : {"plant.", "controller."}) {
     if (key.rfind(side, 0) == 0) key = key.substr(std::string(side).size());
   }
-  if (key == "name" || key == "solver.tissue" || key == "loop.mode") return Kind::string;
+  if (key == "name" || key == "solver.tissue" || key == "loop.mode" || key == "jacobian_markers") return Kind::string;
   if (key == "markers.hold") return Kind::boolean;
   if (key == "tissue.cells" || key == "trajectory.points" || key == "trajectory.paper") return Kind::array;
   return Kind::number;
@@ -152,6 +152,7 @@ std::string toScenarioJson(const engine::Scenario& s) {
   j["controller"] = modelJson(s.controller);
   j["controller"]["eta"] = s.eta;
   j["controller"]["max_speed"] = s.maxSpeed;
+  j["controller"]["jacobian_markers"] = engine::toString(s.jacobianMarkers);
   nlohmann::ordered_json points = nlohmann::ordered_json::array();
   for (const engine::Vec3& p : s.trajectory) points.push_back(vec3(p));
   j["trajectory"]["points"] = points;

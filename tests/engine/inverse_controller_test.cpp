@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <cstdio>
 
 #include "needlesteer/engine/forward_benchmark.hpp"
@@ -126,6 +127,59 @@ TEST(InverseJacobian, ConstraintSpaceMatchesMotionSpaceOnTheInsertedPaperScene) 
   auto again = ctl->constraintSpaceJacobian();
   ASSERT_TRUE(again.ok());
   EXPECT_LT(relativeDifference(*again, *jc), 1e-12);
+}
+
+// JacobianMarkers::forces: the perturbations keep the registration forces λ_Ω of the step instead of
+// the marker positions. Constraint space re-solves the rows before H_Ω with λ_Ω moved to the right-hand
+// side; motion space repeats the step without H_Ω and with H_Ωᵀ λ_Ω as nodal loads, a different code
+// path through the whole step. The markers are observed 0.5 mm off their rest positions so that λ_Ω
+// is not zero. Without the markers pinned, the foam moves with the needle: the sideways and vertical
+// responses are softer than with them held (the stiffening of the paper's footnote 1).
+TEST(InverseJacobian, MarkerForcesJacobianMatchesMotionSpaceAndIsSofterThanHeldMarkers) {
+  auto scene = ne::makeInsertedPaperScene(ne::TissueSolverMode::warped);
+  ASSERT_TRUE(scene.ok()) << scene.error();
+  std::vector<ne::Vec3> observed = scene->observations().observations();
+  ASSERT_FALSE(observed.empty());
+  for (auto& m : observed) m.z() += 0.5e-3;
+  scene->setObservations(observed);
+  const auto d = ne::paperSceneDescription();
+  auto traj = ne::Trajectory::embed({{0.001, 0.03, 0.005}, {0.1, 0.03, 0.005}}, d.mesh.tets, d.mesh.restPositions());
+  ASSERT_TRUE(traj.ok()) << traj.error();
+  ne::InverseControllerSettings set;
+  set.keepMotionReference = true;
+  set.markers = ne::JacobianMarkers::forces;
+  auto ctl = ne::InverseController::create(*scene, *traj, set);
+  ASSERT_TRUE(ctl.ok()) << ctl.error();
+  ctl->setC(0.8);
+  ASSERT_TRUE(ctl->prime().ok());
+  const int obsRows = scene->rows().rows() - scene->observationRow();
+  ASSERT_GT(obsRows, 0);
+  ASSERT_GT(scene->lambda().tail(obsRows).norm(), 0.0);
+  const ne::Vec4 before = ctl->objective();
+  auto jc = ctl->constraintSpaceJacobian();
+  ASSERT_TRUE(jc.ok()) << jc.error();
+  auto jm = ctl->motionSpaceJacobian();
+  ASSERT_TRUE(jm.ok()) << jm.error();
+  const double rel = relativeDifference(*jc, *jm);
+  std::printf("marker forces (warped): |J_c - J_m| / |J_m| = %.3g\n", rel);
+  EXPECT_LT(rel, 1e-6);
+  EXPECT_LT((ctl->objective() - before).norm(), 1e-15);  // the markers and loads are back
+  EXPECT_EQ(scene->observations().observations().size(), observed.size());
+  // The same scene with the markers held (the paper's choice).
+  ne::InverseControllerSettings heldSet = set;
+  heldSet.markers = ne::JacobianMarkers::held;
+  auto held = ne::InverseController::create(*scene, *traj, heldSet);
+  ASSERT_TRUE(held.ok()) << held.error();
+  held->setC(0.8);
+  ASSERT_TRUE(held->prime().ok());
+  auto jh = held->constraintSpaceJacobian();
+  ASSERT_TRUE(jh.ok()) << jh.error();
+  const Eigen::JacobiSVD<ne::Jacobian4x6> sf(*jc), sh(*jh);
+  std::printf("singular values, forces: %.3g %.3g %.3g; held: %.3g %.3g %.3g\n", sf.singularValues()[0],
+              sf.singularValues()[1], sf.singularValues()[2], sh.singularValues()[0], sh.singularValues()[1],
+              sh.singularValues()[2]);
+  EXPECT_GT(relativeDifference(*jc, *jh), 1e-2);
+  EXPECT_LT(sf.singularValues()[2], sh.singularValues()[2]);
 }
 
 namespace {

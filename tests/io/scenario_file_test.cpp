@@ -73,7 +73,8 @@ TEST(ScenarioFile, EveryValueOfAFileLandsInItsField) {
     "model": {"mu_n": 0.3, "d_n": 0.01},
     "plant": {"tissue": {"E": 1500, "nu": 0.42, "cells": [12, 4, 2]}, "needle": {"E": 1.9e11},
               "markers": {"noise": 5e-5, "latency": 2, "seed": 9, "hold": false}},
-    "controller": {"tissue": {"E": 1200}, "solver": {"tissue": "exact"}, "eta": 0.5, "max_speed": 0.01},
+    "controller": {"tissue": {"E": 1200}, "solver": {"tissue": "exact"}, "eta": 0.5, "max_speed": 0.01,
+                   "jacobian_markers": "forces"},
     "trajectory": {"points": [[0.001, 0.03, 0.005], [0.04, 0.032, 0.005], [0.07, 0.036, 0.004]]},
     "obstacle": {"center": [0.05, 0.02, 0.005], "radius": 0.002},
     "max_commands": 700
@@ -101,6 +102,7 @@ TEST(ScenarioFile, EveryValueOfAFileLandsInItsField) {
   EXPECT_DOUBLE_EQ(s.controller.tissueNu, 0.45);
   EXPECT_DOUBLE_EQ(s.eta, 0.5);
   EXPECT_DOUBLE_EQ(s.maxSpeed, 0.01);
+  EXPECT_EQ(s.jacobianMarkers, engine::JacobianMarkers::forces);
   ASSERT_EQ(s.trajectory.size(), 3u);
   EXPECT_DOUBLE_EQ(s.trajectory[1].y(), 0.032);
   EXPECT_DOUBLE_EQ(s.trajectory[2].z(), 0.004);
@@ -247,6 +249,7 @@ void expectSameScenario(const engine::Scenario& a, const engine::Scenario& b) {
   EXPECT_EQ(a.maxCommands, b.maxCommands);
   EXPECT_EQ(a.eta, b.eta);
   EXPECT_EQ(a.maxSpeed, b.maxSpeed);
+  EXPECT_EQ(a.jacobianMarkers, b.jacobianMarkers);
   expectSameModel(a.plant, b.plant, "plant");
   expectSameModel(a.controller, b.controller, "controller");
   EXPECT_EQ(a.loop, b.loop);
@@ -301,6 +304,7 @@ TEST(ScenarioFile, EveryChangedFieldIsWrittenAndReadBackExactly) {
   s.maxCommands = 321;
   s.eta = 0.35;
   s.maxSpeed = 0.0125;
+  s.jacobianMarkers = engine::JacobianMarkers::forces;
   s.loop = engine::LoopMode::threaded;
   s.robotTicks = 7;
   auto change = [](engine::ModelParameters& m, double k) {

@@ -43,10 +43,10 @@ struct ModelParameters {
   int markerLatency = 0;     // markers.latency: observations delayed by this many commands (plant side)
   unsigned markerSeed = 1;   // markers.seed (plant side)
   // markers.hold (plant side): the plant's foam is held at its 25 markers' rest positions, as the
-  // forward scenes of the engine are (forward_benchmark.cpp). Without it, the plant's plate, fixed at
-  // its corner edges only, buckles vertically under the axial friction from about 15 mm of insertion
-  // (the tip oscillates by ±4 mm in z from one step to the next, then the step diverges), which a
-  // one-step-per-command quasi-static plant cannot follow. Default true; false to study it.
+  // forward scenes of the engine are (forward_benchmark.cpp). Default true. false is the paper's
+  // plant (corners fixed only); it needs the exact tissue solver in the plant (with the warped one the
+  // dragged plate falls into a step-to-step oscillation near 24 mm) and controller.jacobian_markers
+  // forces (with held markers the loop stops at 17 mm): see docs/validation.md.
   bool holdMarkers = true;
 };
 
@@ -66,6 +66,9 @@ struct Scenario {
   int maxCommands = 3000;        // max_commands
   double eta = 0.2;              // controller.eta
   double maxSpeed = 0.025;       // controller.max_speed [m/s]
+  // controller.jacobian_markers: how the controller's markers behave while J is taken (held, the
+  // paper's; forces, for a plant whose foam is not held at its markers: InverseControllerSettings::markers).
+  JacobianMarkers jacobianMarkers = JacobianMarkers::held;
   ModelParameters plant, controller;
   LoopMode loop = LoopMode::synchronous;  // loop.mode: synchronous | threaded
   int robotTicks = 2;            // loop.robot_ticks: robot (and plant) ticks per command period (threaded)
@@ -85,7 +88,7 @@ std::vector<Vec3> paperTrajectory(double depth = 0.080, double lateralOffset = 0
 // solver.tissue, mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed, markers.hold) apply to both
 // simulations, or to one with the prefix "plant." or "controller."; scenario keys: name,
 // trajectory.points "x,y,z;x,y,z;...", trajectory.paper "depth,offset", obstacle "x,y,z,r" or "none",
-// max_commands, controller.eta, controller.max_speed, loop.mode (synchronous|threaded), loop.robot_ticks.
+// max_commands, controller.eta, controller.max_speed, controller.jacobian_markers (held|forces), loop.mode (synchronous|threaded), loop.robot_ticks.
 // An unknown key or a bad value is an error naming it.
 Status applyOverride(Scenario& scenario, const std::string& key, const std::string& value);
 Status applyOverride(ModelParameters& model, const std::string& key, const std::string& value);

@@ -30,6 +30,17 @@
 // also holds the motion of the unperturbed step itself, which divided by ‖δX_i‖ swamps the derivative
 // whenever the model is not exactly at rest.
 //
+// The markers while J is taken (`markers`). held, the paper's (its footnote 1): H_Ω stays in the
+// re-solves, so the perturbed foam is pinned at the observed markers. That needs no boundary
+// conditions, but it stiffens the foam: on the paper's scene the sideways and vertical singular
+// values of J are 1.4–2.2× those of a foam that is free to move (inverse_controller_test.cpp), and
+// against a plant whose foam is fixed at its corners only the loop stops at 17 mm (the controller
+// lifts the needle to bend it about the pinned foam; the real foam rises with it).
+// forces: the registration forces λ_Ω of the step stay instead, moved to the right-hand side
+// (constraint space: the rows before H_Ω re-solved with δ_free + W_RΩ λ_Ω; motion space: the steps
+// repeated without H_Ω and with H_Ωᵀ λ_Ω as nodal loads), so the markers move as the model's own
+// boundary conditions let them. The registration still corrects the model at every step.
+//
 // Pseudo-inverse: SVD of the 4 × 6 J, singular values below `singularCutoff` σ_max dropped, the others
 // damped, σ / (σ² + μ²) with μ = `damping` σ_max (damped least squares: bounded steps near singular
 // configurations, e.g. the needle that cannot advance).
@@ -44,9 +55,12 @@ namespace needlesteer::engine {
 
 enum class ControllerStatus { progressing, reached, stuck };
 enum class JacobianSpace { constraint, motion };
+enum class JacobianMarkers { held, forces };
 
 const char* toString(ControllerStatus status);
 const char* toString(JacobianSpace space);
+const char* toString(JacobianMarkers markers);
+std::optional<JacobianMarkers> parseJacobianMarkers(const std::string& name);  // held | forces
 
 using Vec4 = Eigen::Matrix<double, 4, 1>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
@@ -69,6 +83,7 @@ struct InverseControllerSettings {
   double minProgress = 0.2e-3;   // ... the tip's depth along the trajectory grew by less than this [m]
   int maxStalledCommands = 600;  // stuck in any case when c has not advanced for this many commands
   JacobianSpace space = JacobianSpace::constraint;
+  JacobianMarkers markers = JacobianMarkers::held;  // see the header comment
   // Keep the whole scene state before each step, so that motionSpaceJacobian() can be called in
   // constraint-space mode too (comparisons). Always on in motion-space mode.
   bool keepMotionReference = false;
@@ -146,6 +161,8 @@ class InverseController {
   std::optional<SceneState> prevFull_;
   // Work buffers of the constraint-space Jacobian.
   Eigen::VectorXd deltaFree_, lambda_, needleDx_, tissueDx_;
+  GaussSeidelSolver freeMarkers_;  // JacobianMarkers::forces: the rows before the observations
+  Eigen::VectorXd reducedFree_, reducedLambda_;
   std::vector<int> trajectoryNodes_;  // the tissue nodes the objective reads (the trajectory's)
   double lastSolveMs_ = 0;
   int lastSolves_ = 0;

@@ -79,6 +79,7 @@ class Scene {
   void setObservations(std::vector<Vec3> markers) { observations_->setObservations(std::move(markers)); }
   // Constant nodal loads: tissue 3 per node [N], needle 6 per node [N, N·m].
   void setTissueLoads(Eigen::VectorXd f) { tissueLoad_ = std::move(f); }
+  const Eigen::VectorXd& tissueLoads() const { return tissueLoad_; }
   void setNeedleLoads(Eigen::VectorXd f) { needleLoad_ = std::move(f); }
 
   // One whole step: the five phases, with roll-back to the state before it on any failure. With a fast
@@ -107,6 +108,8 @@ class Scene {
   const Eigen::VectorXd& tissueFree() const { return tissueFree_; }
   ConstraintContext context() const { return {tissue_->positions(), tissueFree_, needle_->model(), needleFree_}; }
   int baseRow() const { return baseRow_; }
+  // The first row of the observation constraints H_Ω (they come last: rows observationRow() to the end).
+  int observationRow() const { return observationRow_; }
 
   SceneState saveState() const;
   // The same into s, reusing its storage (every step keeps one to roll back to: 2592 rotations).
@@ -128,6 +131,7 @@ class Scene {
   GaussSeidelSolver solver_;
   ConstraintRows rows_;
   int baseRow_ = 0;
+  int observationRow_ = 0;
   Eigen::VectorXd tissueLoad_, needleLoad_;
   Eigen::VectorXd tissueFree_, needleFree_;
   Eigen::MatrixXd needleResponse_;  // A_n⁻¹ H_nᵀ
