@@ -146,6 +146,13 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     return {};
   }
   double* target = nullptr;
+  if (key == "solver.step_length") {
+    auto v = parseNumber(key, value);
+    if (!v) return makeError(v.error());
+    if (!(*v > 0 && *v <= 1)) return badValue(key, value, "must be in (0, 1]");
+    m.stepLength = *v;
+    return {};
+  }
   if (key == "tissue.E") target = &m.tissueE;
   else if (key == "tissue.nu") target = &m.tissueNu;
   else if (key == "mu_n") target = &m.muN;
@@ -272,6 +279,7 @@ SceneDescription sceneDescription(const ModelParameters& m) {
   d.insertion.axialResistance = m.muN;
   d.insertion.spacing = m.dN;
   d.tissueSolver = m.solver;
+  d.stepLength = m.stepLength;
   return d;
 }
 

@@ -126,18 +126,20 @@ Status InverseController::prime() {
   return {};
 }
 
+Vec4 InverseController::objectiveAfter(const Eigen::VectorXd& needleDx, const Eigen::VectorXd& tissueDx) const {
+  const int last = prevNeedle_.nodeCount() - 1;
+  const Vec3 tip = prevNeedle_.tipPosition() + needleDx.segment<3>(6 * last);
+  const Vec3 dir = expMap(needleDx.segment<3>(6 * last + 3)) * (prevNeedle_.orientation(last) * Vec3::UnitX());
+  return objective(tip, dir, prevTissue_, tissueDx);
+}
+
 Result<Jacobian4x6> InverseController::constraintSpaceJacobian() {
   if (!primed_) return makeError("controller: no linearisation yet (prime() first)");
   Scene& s = *scene_;
-  const int last = prevNeedle_.nodeCount() - 1;
   const ConstraintContext prev{prevTissue_, s.tissueFree(), prevNeedle_, s.needleFree()};
-  const Vec3 tip0 = prevNeedle_.tipPosition();
-  const Quat q0 = prevNeedle_.orientation(last);
   auto evaluate = [&](const Eigen::VectorXd& lambda) {
     s.correctedIncrements(lambda, trajectoryNodes_, needleDx_, tissueDx_);  // the nodes E reads only
-    const Vec3 tip = tip0 + needleDx_.segment<3>(6 * last);
-    const Vec3 dir = expMap(needleDx_.segment<3>(6 * last + 3)) * (q0 * Vec3::UnitX());
-    return objective(tip, dir, prevTissue_, tissueDx_);
+    return objectiveAfter(needleDx_, tissueDx_);
   };
   // E⁰: the last step's own λ, through the same increments as the perturbed states.
   const Vec4 e0 = evaluate(s.lambda());
@@ -207,7 +209,7 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
     s.setRobotPose(perturbed(pose, i));
     auto r = s.step();
     if (!r) failure = "controller: motion-space step of perturbation " + std::to_string(i) + ": " + r.error();
-    else ei[i] = objective();
+    else ei[i] = objectiveAfter(s.lastNeedleIncrement(), s.lastTissueIncrement());  // the whole step
   }
   if (forces) {
     s.setTissueLoads(loads);
@@ -219,7 +221,7 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
   auto r = s.step();
   if (!r) return makeError("controller: motion-space reference step: " + r.error());
   if (!failure.empty()) return makeError(failure);
-  const Vec4 e0 = objective();
+  const Vec4 e0 = objectiveAfter(s.lastNeedleIncrement(), s.lastTissueIncrement());
   for (int i = 0; i < 6; ++i) j.col(i) = (e0 - ei[i]) / perturbationSize(i);
   if (!j.allFinite()) return makeError("controller: the Jacobian is not finite");
   return j;

@@ -25,6 +25,7 @@ Result<Scene> Scene::create(SceneDescription d) {
     return makeError("needle_regularisation (k_n) must be > 0");
   if (!std::isfinite(d.tissueRegularisation) || d.tissueRegularisation < 0)
     return makeError("tissue_regularisation (k_v) must be >= 0");
+  if (!(d.stepLength > 0 && d.stepLength <= 1)) return makeError("step_length must be in (0, 1]");
 
   Scene s;
   s.tissue_ = std::make_unique<TissueSystem>(std::move(*tissue));
@@ -35,6 +36,7 @@ Result<Scene> Scene::create(SceneDescription d) {
   if (d.tissueRegularisation > 0) s.tissue_->setRegularisation(s.observations_->carrierNodes(), d.tissueRegularisation);
   s.base_.setTarget(d.needleBase);
   s.bindDistance_ = d.observationBindDistance;
+  s.stepLength_ = d.stepLength;
   s.tissue_->setMode(d.tissueSolver);
   Eigen::AlignedBox3d box;
   for (const Vec3& p : d.mesh.nodes) box.extend(p);
@@ -99,7 +101,8 @@ void Scene::correctedIncrements(const Eigen::VectorXd& lambda, const std::vector
 }
 
 Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
-  Eigen::VectorXd needleDx, tissueDx;
+  Eigen::VectorXd& needleDx = needleDx_;
+  Eigen::VectorXd& tissueDx = tissueDx_;
   correctedIncrements(lambda, needleDx, tissueDx);
   // A step that moves anything by more than a tenth of the scene's size is a blow-up, not a motion.
   if (!needleDx.allFinite() || !tissueDx.allFinite()) return makeError("the corrective motion is not finite");
@@ -112,8 +115,13 @@ Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
     if (tissueDx.segment<3>(3 * n).norm() > moveLimit)
       return makeError("the tissue node " + std::to_string(n) + " would move " +
                        std::to_string(tissueDx.segment<3>(3 * n).norm() * 1e3) + " mm in one step (divergence)");
-  needle_->model().applyIncrement(needleDx);
-  tissue_->applyIncrement(tissueDx);
+  if (stepLength_ == 1.0) {
+    needle_->model().applyIncrement(needleDx);
+    tissue_->applyIncrement(tissueDx);
+  } else {  // the damped Newton step (SceneDescription::stepLength)
+    needle_->model().applyIncrement(stepLength_ * needleDx);
+    tissue_->applyIncrement(stepLength_ * tissueDx);
+  }
   return {};
 }
 

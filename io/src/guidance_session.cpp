@@ -244,6 +244,7 @@ engine::Result<engine::ClosedLoopReport> GuidanceSession::runWithExternalPlant()
   engine::InverseControllerSettings set;
   set.eta = sc.eta;
   set.maxSpeed = sc.maxSpeed;
+  set.markers = sc.jacobianMarkers;
   set.space = options_.space;
   const engine::Trajectory view = *trajectory;  // for the frames: the trajectory in the model
   auto controller = engine::InverseController::create(*scene, std::move(*trajectory), set);

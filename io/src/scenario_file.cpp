@@ -68,7 +68,7 @@ engine::Status checkKind(const json& v, const std::string& key, const std::strin
 
 // "model" holds the keys of one simulation only (applied to both); scenario keys there are mistakes.
 engine::Status checkModelKeys(const json& obj, const std::string& prefix, const std::string& name) {
-  static const char* keys[] = {"tissue.E", "tissue.nu", "tissue.cells", "solver.tissue", "mu_n", "d_n",
+  static const char* keys[] = {"tissue.E", "tissue.nu", "tissue.cells", "solver.tissue", "solver.step_length", "mu_n", "d_n",
                                "needle.E", "markers.noise", "markers.latency", "markers.seed", "markers.hold"};
   for (const auto& [k, v] : obj.items()) {
     const std::string key = prefix.empty() ? k : prefix + "." + k;
@@ -132,6 +132,7 @@ nlohmann::ordered_json modelJson(const engine::ModelParameters& m) {
   j["tissue"]["nu"] = m.tissueNu;
   j["tissue"]["cells"] = {m.cells[0], m.cells[1], m.cells[2]};
   j["solver"]["tissue"] = solverName(m.solver);
+  j["solver"]["step_length"] = m.stepLength;
   j["mu_n"] = m.muN;
   j["d_n"] = m.dN;
   j["needle"]["E"] = m.needleE;

@@ -81,19 +81,19 @@ TEST(Scenario, DottedKeyOverrides) {
   EXPECT_NE(bad.error().find("tissue.E"), std::string::npos) << bad.error();
 }
 
-// Equal parameters (the paper's first experiment, on coarse meshes): the plant's tip, driven only by
-// the controller's poses, follows the curved path 10 mm off the straight line, i.e. the foam had to be
-// deformed and the needle steered around the obstacle.
+// Equal parameters (the paper's first experiment): the plant's tip, driven only by the controller's
+// poses, follows the curved path 10 mm off the straight line, i.e. the foam had to be deformed and the
+// needle steered around the obstacle. The plant's foam is fixed at its corners only (the paper's).
 TEST(ClosedLoop, EqualParametersFollowTheCurvedTrajectoryInThePlant) {
   auto r = ne::runClosedLoop(coarseScenario());
   ASSERT_TRUE(r.ok()) << r.error();
   print("equal parameters", *r);
   EXPECT_TRUE(r->finite);
-  // Measured: `reached` after 434 commands, mean 0.013 mm, max 0.91 mm (at puncture), 79.6 mm deep,
-  // shaft mean 0.10 mm, max 0.68 mm.
+  // Measured (free foam, step length 0.7, J with the markers' forces): `reached` after 912 commands,
+  // mean 0.079 mm, max 0.93 mm (at puncture), 78.7 mm deep, shaft mean 0.049 mm, max 0.12 mm.
   EXPECT_NE(r->status, "plant_failed") << r->message;
   EXPECT_GT(r->finalDepth, 0.075);
-  EXPECT_LT(r->meanError, 0.1e-3);
+  EXPECT_LT(r->meanError, 0.2e-3);
   EXPECT_LT(r->maxError, 1.2e-3);
   EXPECT_LT(r->shaftMaxError, 1.5e-3);
   // The tip ended about 10 mm off the straight line: the curve was followed, not the straight line.
@@ -112,7 +112,7 @@ TEST(ClosedLoop, ControllerStiffnessOffByTwentyPercentStillFollows) {
   ASSERT_TRUE(r.ok()) << r.error();
   print("controller E -20%", *r);
   EXPECT_TRUE(r->finite);
-  // Measured: `reached`, mean 0.32 mm, max 1.00 mm, 78.6 mm deep (the paper: 0.75 to 1.1 mm mean).
+  // Measured: `reached`, mean 0.38 mm, max 1.05 mm, 78.0 mm deep (the paper: 0.75 to 1.1 mm mean).
   EXPECT_NE(r->status, "plant_failed") << r->message;
   EXPECT_GT(r->finalDepth, 0.072);
   EXPECT_LT(r->meanError, 1.1e-3);

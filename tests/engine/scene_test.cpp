@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "needlesteer/engine/paper_scene.hpp"
 
 namespace ne = needlesteer::engine;
@@ -217,6 +219,37 @@ TEST(SceneState, BlowUpIsDetectedAndRolledBack) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().find("divergence"), std::string::npos) << r.error();
   EXPECT_EQ((s->needle().positions() - before).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// The damped Newton step (SceneDescription::stepLength α): on a load small enough for the foam to be
+// linear, a full step lands on the equilibrium u*, and each damped step covers α of what is left, so
+// after k steps u_k = (1 − (1 − α)^k) u* (a geometric series, not the code's own arithmetic).
+TEST(SceneState, DampedStepsCloseTheGapToTheFullStepGeometrically) {
+  auto d = coarseScene();
+  d.tissueSolver = ne::TissueSolverMode::exact;
+  Eigen::VectorXd load;
+  auto displacement = [&](double alpha, int steps) {
+    d.stepLength = alpha;
+    auto s = ne::Scene::create(d);
+    EXPECT_TRUE(s.ok()) << s.error();
+    const Eigen::Matrix3Xd rest = s->tissue().positions();
+    load = Eigen::VectorXd::Zero(s->tissue().dofCount());
+    for (int n = 0; n < s->tissue().nodeCount(); ++n) load[3 * n + 2] = -1e-8;  // 10 nN down on every node
+    s->setTissueLoads(load);
+    for (int k = 0; k < steps; ++k) EXPECT_TRUE(s->step().ok());
+    return Eigen::Matrix3Xd(s->tissue().positions() - rest);
+  };
+  const Eigen::Matrix3Xd full = displacement(1.0, 1);
+  ASSERT_GT(full.cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((displacement(1.0, 3) - full).norm(), 1e-5 * full.norm());  // the full step is the equilibrium
+  for (int k : {1, 2, 5}) {
+    const double covered = 1.0 - std::pow(1.0 - 0.4, k);
+    EXPECT_LT((displacement(0.4, k) - covered * full).norm(), 1e-5 * full.norm()) << k << " steps";
+  }
+  d.stepLength = 0.0;
+  auto bad = ne::Scene::create(d);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().find("step_length"), std::string::npos) << bad.error();
 }
 
 TEST(SceneInput, BadParametersAreNamed) {

@@ -261,7 +261,10 @@ namespace {
 // Fig. 11 across the network: no plant simulated by the session. The controller registers on the
 // markers that a tracker reads from the simulated robot's own plant (another simulation, in the robot's
 // process side), and the robot pushes that plant's needle. The plant's tip must follow the paper's curve
-// y = 30 mm + 10 mm (x / 80 mm)² (its foam is held at its markers: the curve barely deforms).
+// y = 30 mm + 10 mm (x / 80 mm)². Its foam is held at its markers (markers.hold, with the controller's
+// J taken with held markers to match) so that the curve barely deforms and can be checked at rest; the
+// default free foam is dragged sideways, 10.6 mm off that curve at most (closed_loop_test.cpp measures
+// the error in the deformed foam).
 // The tracker sees the foam in its own frame (trackerFromRobot; the plant's frame is the robot's and
 // the model's): the foam is registered to it first (io::registerFoam), and the robot ← tracker
 // transform is the one a hand–eye calibration would find, the simulated tracker's own.
@@ -269,6 +272,8 @@ void realFoamThroughTheNetwork(const Eigen::Isometry3d& trackerFromRobot) {
   GuidanceOptions o;
   o.scenario = engine::paperScenario();
   o.scenario.maxCommands = 1500;
+  o.scenario.plant.holdMarkers = true;
+  o.scenario.jacobianMarkers = engine::JacobianMarkers::held;
   RobotSimOptions sim;
   sim.plant = o.scenario.plant;  // starts at its needle base; its frame is the model's
   sim.trackerFromRobot = trackerFromRobot;

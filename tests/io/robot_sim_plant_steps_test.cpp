@@ -15,6 +15,7 @@ std::unique_ptr<RobotSimPlant> makePlant() {
   engine::ModelParameters model = engine::paperScenario().plant;
   model.holdMarkers = false;
   model.markerNoise = 0;
+  model.stepLength = 1;  // these tests check the increments' kinematics: a full step per increment
   auto p = RobotSimPlant::create(model);
   EXPECT_TRUE(p) << p.error();
   return p ? std::move(p).value() : nullptr;

@@ -273,13 +273,14 @@ TEST(RobotSimPlant, OnlyTheControllingClientMovesTheRobotAndAnotherTakesOverWhen
 }
 
 // markers.noise σ: each streamed coordinate is the marker's position plus N(0, σ²). With the foam
-// held at its markers (markers.hold, the paper's default) the clean positions are the rest ones, so
+// held at its markers (markers.hold) the clean positions are the rest ones, so
 // the deviations are the noise: over 10 frames × 25 markers × 3 coordinates (750 samples) their mean
 // is within 4 standard errors of 0 and their standard deviation within 15% of σ (its standard error
 // is σ/√1500 ≈ 2.6%).
 TEST(RobotSimPlant, MarkerNoiseHasTheScenariosSigma) {
   RobotSimOptions o;
   o.plant = engine::paperScenario().plant;
+  o.plant->holdMarkers = true;
   const double sigma = 0.5e-3;
   o.plant->markerNoise = sigma;
   o.plant->markerSeed = 7;

@@ -72,7 +72,7 @@ TEST(ScenarioFile, EveryValueOfAFileLandsInItsField) {
     "name": "full",
     "model": {"mu_n": 0.3, "d_n": 0.01},
     "plant": {"tissue": {"E": 1500, "nu": 0.42, "cells": [12, 4, 2]}, "needle": {"E": 1.9e11},
-              "markers": {"noise": 5e-5, "latency": 2, "seed": 9, "hold": false}},
+              "markers": {"noise": 5e-5, "latency": 2, "seed": 9, "hold": true}, "solver": {"step_length": 0.9}},
     "controller": {"tissue": {"E": 1200}, "solver": {"tissue": "exact"}, "eta": 0.5, "max_speed": 0.01,
                    "jacobian_markers": "forces"},
     "trajectory": {"points": [[0.001, 0.03, 0.005], [0.04, 0.032, 0.005], [0.07, 0.036, 0.004]]},
@@ -95,7 +95,9 @@ TEST(ScenarioFile, EveryValueOfAFileLandsInItsField) {
   EXPECT_DOUBLE_EQ(s.plant.markerNoise, 5e-5);
   EXPECT_EQ(s.plant.markerLatency, 2);
   EXPECT_EQ(s.plant.markerSeed, 9u);
-  EXPECT_FALSE(s.plant.holdMarkers);
+  EXPECT_TRUE(s.plant.holdMarkers);
+  EXPECT_DOUBLE_EQ(s.plant.stepLength, 0.9);
+  EXPECT_DOUBLE_EQ(s.controller.stepLength, 0.7);  // the paper's, untouched
   EXPECT_DOUBLE_EQ(s.controller.tissueE, 1200);
   EXPECT_EQ(s.controller.solver, engine::TissueSolverMode::exact);
   EXPECT_EQ(s.plant.solver, engine::TissueSolverMode::warped);  // the paper's, untouched
@@ -235,6 +237,7 @@ void expectSameModel(const engine::ModelParameters& a, const engine::ModelParame
   EXPECT_EQ(a.markerLatency, b.markerLatency) << side;
   EXPECT_EQ(a.markerSeed, b.markerSeed) << side;
   EXPECT_EQ(a.holdMarkers, b.holdMarkers) << side;
+  EXPECT_EQ(a.stepLength, b.stepLength) << side;
 }
 
 void expectSameScenario(const engine::Scenario& a, const engine::Scenario& b) {
@@ -312,13 +315,14 @@ TEST(ScenarioFile, EveryChangedFieldIsWrittenAndReadBackExactly) {
     m.tissueNu = 0.4 + k / 1000;
     m.cells = {10 + static_cast<int>(k), 5, 2};
     m.solver = engine::TissueSolverMode::exact;
+    m.stepLength = 0.5 + k / 20;
     m.muN = 0.1 * k / 7;
     m.dN = 0.0123456789 * k;
     m.needleE = 1.9e11 + k;
     m.markerNoise = 1e-4 / k;
     m.markerLatency = static_cast<int>(k);
     m.markerSeed = 40000u + static_cast<unsigned>(k);
-    m.holdMarkers = false;
+    m.holdMarkers = true;
   };
   change(s.plant, 1);
   change(s.controller, 2);

@@ -36,18 +36,17 @@ struct ModelParameters {
   double tissueNu = 0.45;    // tissue.nu (the paper gives none: a soft foam's usual value)
   std::array<int, 3> cells{24, 6, 3};  // tissue.cells: 24 × 6 × 3 hexahedra = 2592 tetrahedra
   TissueSolverMode solver = TissueSolverMode::warped;  // solver.tissue: warped (default) or exact
+  double stepLength = 0.7;   // solver.step_length: α of SceneDescription::stepLength, (0, 1]
   double muN = 0.1;          // mu_n
   double dN = 0.007;         // d_n [m] (the paper prints 0.007 mm: a unit slip, see its 5–40 mm sweep)
   double needleE = 200e9;    // needle.E [Pa]
   double markerNoise = 0.0;  // markers.noise: σ of the Gaussian noise on each coordinate [m] (plant side)
   int markerLatency = 0;     // markers.latency: observations delayed by this many commands (plant side)
   unsigned markerSeed = 1;   // markers.seed (plant side)
-  // markers.hold (plant side): the plant's foam is held at its 25 markers' rest positions, as the
-  // forward scenes of the engine are (forward_benchmark.cpp). Default true. false is the paper's
-  // plant (corners fixed only); it needs the exact tissue solver in the plant (with the warped one the
-  // dragged plate falls into a step-to-step oscillation near 24 mm) and controller.jacobian_markers
-  // forces (with held markers the loop stops at 17 mm): see docs/validation.md.
-  bool holdMarkers = true;
+  // markers.hold (plant side): the plant's foam held at its 25 markers' rest positions, as the
+  // forward scenes of the engine are (forward_benchmark.cpp). Default false: the paper's plant, fixed
+  // at its corners only. A held plant needs controller.jacobian_markers held (docs/validation.md).
+  bool holdMarkers = false;
 };
 
 struct Obstacle {
@@ -66,16 +65,18 @@ struct Scenario {
   int maxCommands = 3000;        // max_commands
   double eta = 0.2;              // controller.eta
   double maxSpeed = 0.025;       // controller.max_speed [m/s]
-  // controller.jacobian_markers: how the controller's markers behave while J is taken (held, the
-  // paper's; forces, for a plant whose foam is not held at its markers: InverseControllerSettings::markers).
-  JacobianMarkers jacobianMarkers = JacobianMarkers::held;
+  // controller.jacobian_markers: how the controller's markers behave while J is taken
+  // (InverseControllerSettings::markers): forces (default), for a foam that moves as its corners let
+  // it; held (the paper's footnote 1) for a plant held at its markers (markers.hold).
+  JacobianMarkers jacobianMarkers = JacobianMarkers::forces;
   ModelParameters plant, controller;
   LoopMode loop = LoopMode::synchronous;  // loop.mode: synchronous | threaded
   int robotTicks = 2;            // loop.robot_ticks: robot (and plant) ticks per command period (threaded)
 };
 
 // The built-in scenario `paper` (§VI-A): the paper's foam and needle (paper_scene.hpp), ν = 0.45,
-// μ_n = 0.1, d_n = 7 mm, 25 markers, warped tissue solver, and a curved planar trajectory in the
+// μ_n = 0.1, d_n = 7 mm, 25 markers, warped tissue solver with step length 0.7, the plant's foam fixed
+// at its corners only and the controller's J taken with the markers' forces, and a curved planar trajectory in the
 // foam's mid-plane z = 5 mm from just inside the entry (1, 30, 5) mm to 80 mm depth:
 // y = 30 mm + 10 mm (x / 80 mm)², ending 10 mm off the straight line. A straight insertion would hit
 // the obstacle, a vertical cylinder of radius 3 mm at (60, 30) mm; the curve passes 2.6 mm clear of it.

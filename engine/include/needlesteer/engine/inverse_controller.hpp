@@ -26,6 +26,11 @@
 // Because both Jacobians are taken about the same p̄ and the same linearisation, they agree to the
 // constraint solver's precision (machine precision on the direct path of the inserted needle).
 //
+// Both spaces evaluate E after the WHOLE step p̄ + Δp, also when the scene applies only α Δp
+// (SceneDescription::stepLength): J is the derivative of where a full linearised step goes, i.e. of
+// the equilibrium that the damped steps approach, not of the damped step itself (which would be α J
+// and ask 1/α times too much of the robot).
+//
 // The reference E⁰ replaces the paper's E(X̄, p̄) of line 12: the difference E(X̄, p̄) − E(X̄ + δX_i, p_i)
 // also holds the motion of the unperturbed step itself, which divided by ‖δX_i‖ swamps the derivative
 // whenever the model is not exactly at rest.
@@ -132,6 +137,9 @@ class InverseController {
   // E for a tip (position, direction) and a tissue configuration x (+ dx).
   Vec4 objective(const Vec3& tip, const Vec3& direction, const Eigen::Matrix3Xd& x) const;
   Vec4 objective(const Vec3& tip, const Vec3& direction, const Eigen::Matrix3Xd& x, const Eigen::VectorXd& dx) const;
+  // E of p̄ + Δp: the state before the last step moved by whole increments (needle 6 per node, tissue
+  // 3 per node; only the trajectory's nodes are read).
+  Vec4 objectiveAfter(const Eigen::VectorXd& needleDx, const Eigen::VectorXd& tissueDx) const;
 
   const Trajectory& trajectory() const { return trajectory_; }
   const InverseControllerSettings& settings() const { return settings_; }

@@ -31,6 +31,12 @@ struct SceneDescription {
   double needleRegularisation = 1e3;   // k_n [N/m, N·m/rad] on the base node (eq. 11)
   double tissueRegularisation = 0.0;   // k_v [N/m] on the nodes of elements carrying a marker
   double observationBindDistance = 0.02;  // ICP pairing radius [m]
+  // α ∈ (0, 1]: each step applies α times its corrective increment (the damped Newton step of §III).
+  // The quasi-static scheme takes one linearised step per command; on a soft plate that is dragged
+  // sideways and stretched (the free foam of closed_loop.hpp) the full step of the R K₀ Rᵀ tangent
+  // overshoots by about 2× and the state falls into a step-to-step oscillation; 0.7 damps it.
+  // Equilibria are unchanged: a converged state has a zero increment.
+  double stepLength = 1.0;
   GaussSeidelSettings solver{};
   // exact is the reference and the default. warped is ~8x faster per step; on the paper's scene the
   // needle stays within 0.025 mm of exact but tissue points lag by up to 0.12 mm under 10 mm of
@@ -110,6 +116,11 @@ class Scene {
   int baseRow() const { return baseRow_; }
   // The first row of the observation constraints H_Ω (they come last: rows observationRow() to the end).
   int observationRow() const { return observationRow_; }
+  // The whole corrective increments (x − x̄, before the step length α) of the last step: the state a
+  // full step would have reached is x̄ + these (InverseController reads them).
+  const Eigen::VectorXd& lastNeedleIncrement() const { return needleDx_; }
+  const Eigen::VectorXd& lastTissueIncrement() const { return tissueDx_; }
+  double stepLength() const { return stepLength_; }
 
   SceneState saveState() const;
   // The same into s, reusing its storage (every step keeps one to roll back to: 2592 rotations).
@@ -131,6 +142,8 @@ class Scene {
   GaussSeidelSolver solver_;
   ConstraintRows rows_;
   int baseRow_ = 0;
+  double stepLength_ = 1.0;
+  Eigen::VectorXd needleDx_, tissueDx_;  // the last step's whole increments
   int observationRow_ = 0;
   Eigen::VectorXd tissueLoad_, needleLoad_;
   Eigen::VectorXd tissueFree_, needleFree_;
