@@ -191,6 +191,26 @@ engine::Result<engine::Scenario> parseScenarioJson(const std::string& text, cons
   return s;
 }
 
+engine::Result<engine::Scenario> parseRecordedScenarioJson(const std::string& text, const std::string& name) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    return makeError(name + ": malformed JSON: " + e.what());
+  }
+  if (j.is_object()) {
+    for (const char* side : {"plant", "controller"}) {
+      if (!j.contains(side) || !j[side].is_object()) continue;
+      json& m = j[side];
+      if (!m.contains("solver") || !m["solver"].is_object()) m["solver"] = json::object();
+      if (!m["solver"].contains("step_length")) m["solver"]["step_length"] = 1.0;
+    }
+    if (j.contains("controller") && j["controller"].is_object() && !j["controller"].contains("jacobian_markers"))
+      j["controller"]["jacobian_markers"] = "held";
+  }
+  return parseScenarioJson(j.dump(), name);
+}
+
 engine::Result<engine::Scenario> readScenarioFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return makeError(path + ": cannot open the file");

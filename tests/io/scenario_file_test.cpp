@@ -339,6 +339,32 @@ TEST(ScenarioFile, EveryChangedFieldIsWrittenAndReadBackExactly) {
   EXPECT_TRUE(nlohmann::json::parse(toScenarioJson(none))["obstacle"].is_null());
 }
 
+// A recording written before solver.step_length and controller.jacobian_markers existed holds every
+// other field; replaying it must re-simulate with the values of its time (full steps, held markers),
+// not with today's defaults, while a recording that has the keys keeps them.
+TEST(ScenarioFile, RecordedScenarioWithoutTheNewerKeysGetsTheValuesOfItsTime) {
+  engine::Scenario s = engine::paperScenario();
+  s.plant.holdMarkers = true;
+  auto j = nlohmann::json::parse(toScenarioJson(s));
+  for (const char* side : {"plant", "controller"}) j[side]["solver"].erase("step_length");
+  j["controller"].erase("jacobian_markers");
+  const std::string old = j.dump();
+  auto recorded = parseRecordedScenarioJson(old, "old recording");
+  ASSERT_TRUE(recorded.ok()) << recorded.error();
+  EXPECT_EQ(recorded->plant.stepLength, 1.0);
+  EXPECT_EQ(recorded->controller.stepLength, 1.0);
+  EXPECT_EQ(recorded->jacobianMarkers, engine::JacobianMarkers::held);
+  EXPECT_TRUE(recorded->plant.holdMarkers);
+  auto plain = parseScenarioJson(old, "a scenario file");
+  ASSERT_TRUE(plain.ok()) << plain.error();
+  EXPECT_EQ(plain->controller.stepLength, 0.7);
+  EXPECT_EQ(plain->jacobianMarkers, engine::JacobianMarkers::forces);
+  auto current = parseRecordedScenarioJson(toScenarioJson(engine::paperScenario()), "new recording");
+  ASSERT_TRUE(current.ok()) << current.error();
+  expectSameScenario(*current, engine::paperScenario());
+  EXPECT_FALSE(parseRecordedScenarioJson("{", "broken").ok());
+}
+
 TEST(ScenarioFile, TheDocumentedExampleReadsTheSameAfterWriting) {
   const std::string example = firstJsonBlock(NEEDLESTEER_TEST_DATA_DIR "/../../docs/scenario-format.md");
   ASSERT_FALSE(example.empty()) << "no ```json block in docs/scenario-format.md";

@@ -309,7 +309,7 @@ bool ReplayPanel::openRecording(const QString& path) {
   resimPoints_.clear();
   // The scenario the session ran, for the foam's mesh and the re-simulation.
   const std::string& json = timeline_->reader().metadata().scenarioJson;
-  auto scenario = io::parseScenarioJson(json, timeline_->reader().path() + " (session.scenario_json)");
+  auto scenario = io::parseRecordedScenarioJson(json, timeline_->reader().path() + " (session.scenario_json)");
   plantMeshNodes_ = 0;
   if (scenario) {
     scenario_ = *scenario;

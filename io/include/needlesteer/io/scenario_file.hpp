@@ -23,4 +23,10 @@ engine::Result<engine::Scenario> loadScenario(const std::string& nameOrPath);
 // RecordingMetadata::scenarioJson.
 std::string toScenarioJson(const engine::Scenario& scenario);
 
+// A scenario that toScenarioJson wrote for a recording: every field its writer knew is there, so a
+// field that is missing predates it and takes the value it had then, not today's default. Written
+// before solver.step_length and controller.jacobian_markers existed: full steps (1) and held markers
+// (the defaults until 2026-12-13), so that a replay re-simulates the run that was recorded.
+engine::Result<engine::Scenario> parseRecordedScenarioJson(const std::string& text, const std::string& name);
+
 }  // namespace needlesteer::io
