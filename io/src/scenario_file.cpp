@@ -170,13 +170,18 @@ std::string toScenarioJson(const engine::Scenario& s) {
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
-engine::Result<engine::Scenario> parseScenarioJson(const std::string& text, const std::string& name) {
-  json j;
+namespace {
+
+engine::Result<json> parseJson(const std::string& text, const std::string& name) {
   try {
-    j = json::parse(text);
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     return makeError(name + ": malformed JSON: " + e.what());
   }
+}
+
+// The scenario of a parsed file (see parseScenarioJson).
+engine::Result<engine::Scenario> scenarioFromJson(const json& j, const std::string& name) {
   if (!j.is_object()) return makeError(name + ": a scenario is a JSON object");
   engine::Scenario s = engine::paperScenario();
   if (j.contains("model")) {
@@ -191,13 +196,18 @@ engine::Result<engine::Scenario> parseScenarioJson(const std::string& text, cons
   return s;
 }
 
+}  // namespace
+
+engine::Result<engine::Scenario> parseScenarioJson(const std::string& text, const std::string& name) {
+  auto j = parseJson(text, name);
+  if (!j) return makeError(j.error());
+  return scenarioFromJson(*j, name);
+}
+
 engine::Result<engine::Scenario> parseRecordedScenarioJson(const std::string& text, const std::string& name) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return makeError(name + ": malformed JSON: " + e.what());
-  }
+  auto parsed = parseJson(text, name);
+  if (!parsed) return makeError(parsed.error());
+  json& j = *parsed;
   if (j.is_object()) {
     for (const char* side : {"plant", "controller"}) {
       if (!j.contains(side) || !j[side].is_object()) continue;
@@ -208,7 +218,7 @@ engine::Result<engine::Scenario> parseRecordedScenarioJson(const std::string& te
     if (j.contains("controller") && j["controller"].is_object() && !j["controller"].contains("jacobian_markers"))
       j["controller"]["jacobian_markers"] = "held";
   }
-  return parseScenarioJson(j.dump(), name);
+  return scenarioFromJson(j, name);
 }
 
 engine::Result<engine::Scenario> readScenarioFile(const std::string& path) {
