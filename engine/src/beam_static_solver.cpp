@@ -95,7 +95,7 @@ Result<BeamStaticReport> BeamStaticSolver::solve(CorotationalBeamModel& model, c
       for (Eigen::Index i = 3; i < dx.size(); i += 6) {
         alpha = std::min(alpha, options_.maxRotationIncrement / std::max(dx.segment<3>(i).norm(), 1e-300));
       }
-      model.applyIncrement(alpha * dx);
+      model.applyIncrement(dx, alpha);
       ++iterations;
       residual = scaledResidual(model, load, target, length).norm() / reference;
       if (!std::isfinite(residual)) break;

@@ -255,11 +255,11 @@ Mat12 CorotationalBeamModel::beamStiffness(int e, BeamTangent tangent) const {
   return kt;
 }
 
-void CorotationalBeamModel::applyIncrement(const Eigen::Ref<const VecX>& dx) {
+void CorotationalBeamModel::applyIncrement(const Eigen::Ref<const VecX>& dx, double scale) {
   for (int i = 0; i < nodeCount(); ++i) {
-    positions_.col(i) += dx.segment<3>(dofsPerNode * i);
+    positions_.col(i) += scale * dx.segment<3>(dofsPerNode * i);
     Quat& q = orientations_[static_cast<std::size_t>(i)];
-    q = (expMap(dx.segment<3>(dofsPerNode * i + 3)) * q).normalized();
+    q = (expMap(scale * dx.segment<3>(dofsPerNode * i + 3)) * q).normalized();
   }
 }
 

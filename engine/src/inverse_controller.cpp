@@ -126,6 +126,10 @@ Status InverseController::prime() {
   return {};
 }
 
+bool InverseController::keepsMarkerForces() const {
+  return settings_.markers == JacobianMarkers::forces && scene_->observationRow() < scene_->rows().rows();
+}
+
 Vec4 InverseController::objectiveAfter(const Eigen::VectorXd& needleDx, const Eigen::VectorXd& tissueDx) const {
   const int last = prevNeedle_.nodeCount() - 1;
   const Vec3 tip = prevNeedle_.tipPosition() + needleDx.segment<3>(6 * last);
@@ -150,14 +154,16 @@ Result<Jacobian4x6> InverseController::constraintSpaceJacobian() {
   lastSolveMs_ = 0;
   lastSolves_ = 0;
   const int obs = s.observationRow();
-  const bool forces = settings_.markers == JacobianMarkers::forces && obs < s.rows().rows();
-  if (forces) {
+  const bool forces = keepsMarkerForces();
+  if (forces) {  // the rows before H_Ω, and the violations that its fixed forces λ_Ω add to them
     const Eigen::MatrixXd& w = s.compliance();
+    const int n = s.rows().rows();
     std::vector<ConstraintBlock> blocks;
     for (const auto& b : s.rows().blocks())
       if (b.firstRow < obs) blocks.push_back(b);
     if (Status st = freeMarkers_.prepare(w.topLeftCorner(obs, obs), std::move(blocks)); !st)
       return makeError("controller: constraint problem without the markers: " + st.error());
+    markerShift_.noalias() = w.topRightCorner(obs, n - obs) * s.lambda().tail(n - obs);
   }
   for (int i = 0; i < 6; ++i) {
     deltaFree_.segment<6>(row) = base.violation(prev, perturbed(s.robotPose(), i));  // line 9
@@ -165,10 +171,7 @@ Result<Jacobian4x6> InverseController::constraintSpaceJacobian() {
     const auto t0 = Clock::now();
     Result<SolveReport> solved = SolveReport{};
     if (forces) {
-      const Eigen::MatrixXd& w = s.compliance();
-      const int n = s.rows().rows();
-      reducedFree_.noalias() = w.topRightCorner(obs, n - obs) * lambda_.tail(n - obs);
-      reducedFree_ += deltaFree_.head(obs);
+      reducedFree_ = deltaFree_.head(obs) + markerShift_;
       reducedLambda_ = lambda_.head(obs);
       solved = freeMarkers_.solve(reducedFree_, reducedLambda_);
       lambda_.head(obs) = reducedLambda_;
@@ -193,11 +196,13 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
   std::string failure;
   // JacobianMarkers::forces: the perturbed steps without H_Ω, its last forces λ_Ω applied as the
   // constant nodal loads H_Ωᵀ λ_Ω (the same linear system as the constraint-space re-solve).
-  const int obs = s.observationRow(), rows = s.rows().rows();
-  const bool forces = settings_.markers == JacobianMarkers::forces && obs < rows;
-  const std::vector<Vec3> observed = s.observations().observations();
-  const Eigen::VectorXd loads = s.tissueLoads();
+  const bool forces = keepsMarkerForces();
+  std::vector<Vec3> observed;
+  Eigen::VectorXd loads;
   if (forces) {
+    const int obs = s.observationRow(), rows = s.rows().rows();
+    observed = s.observations().observations();
+    loads = s.tissueLoads();
     const auto hv = s.rows().tissueJacobian(s.tissue().dofCount());
     Eigen::VectorXd f = hv.bottomRows(rows - obs).transpose() * s.lambda().tail(rows - obs);
     if (loads.size() == f.size()) f += loads;
@@ -205,15 +210,18 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
     s.setObservations({});
   }
   for (int i = 0; i < 6 && failure.empty(); ++i) {
-    if (Status st = s.restoreState(*prevFull_); !st) return makeError(st.error());
+    if (Status st = s.restoreState(*prevFull_); !st) {
+      failure = st.error();
+      break;
+    }
     s.setRobotPose(perturbed(pose, i));
     auto r = s.step();
     if (!r) failure = "controller: motion-space step of perturbation " + std::to_string(i) + ": " + r.error();
     else ei[i] = objectiveAfter(s.lastNeedleIncrement(), s.lastTissueIncrement());  // the whole step
   }
-  if (forces) {
-    s.setTissueLoads(loads);
-    s.setObservations(observed);
+  if (forces) {  // the markers and loads back, whatever happened above
+    s.setTissueLoads(std::move(loads));
+    s.setObservations(std::move(observed));
   }
   // Back to p̄ and X: the same step again restores the state and the linearisation.
   if (Status st = s.restoreState(*prevFull_); !st) return makeError(st.error());

@@ -115,13 +115,9 @@ Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
     if (tissueDx.segment<3>(3 * n).norm() > moveLimit)
       return makeError("the tissue node " + std::to_string(n) + " would move " +
                        std::to_string(tissueDx.segment<3>(3 * n).norm() * 1e3) + " mm in one step (divergence)");
-  if (stepLength_ == 1.0) {
-    needle_->model().applyIncrement(needleDx);
-    tissue_->applyIncrement(tissueDx);
-  } else {  // the damped Newton step (SceneDescription::stepLength)
-    needle_->model().applyIncrement(stepLength_ * needleDx);
-    tissue_->applyIncrement(stepLength_ * tissueDx);
-  }
+  // The damped Newton step (SceneDescription::stepLength); the increments stay whole.
+  needle_->model().applyIncrement(needleDx, stepLength_);
+  tissue_->applyIncrement(tissueDx, stepLength_);
   return {};
 }
 

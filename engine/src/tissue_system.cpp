@@ -250,9 +250,9 @@ void TissueSystem::response(const Eigen::VectorXd& lambda, const std::vector<int
     dx.segment<3>(3 * nodes[k]) = nodal_[static_cast<size_t>(nodes[k])] * responseNodes_.segment<3>(3 * Eigen::Index(k));
 }
 
-void TissueSystem::applyIncrement(const Eigen::VectorXd& dx) {
+void TissueSystem::applyIncrement(const Eigen::VectorXd& dx, double scale) {
   for (int node = 0; node < nodeCount(); ++node)
-    if (!fixed_[static_cast<size_t>(node)]) x_.col(node) += dx.segment<3>(3 * node);
+    if (!fixed_[static_cast<size_t>(node)]) x_.col(node) += scale * dx.segment<3>(3 * node);
 }
 
 }  // namespace needlesteer::engine

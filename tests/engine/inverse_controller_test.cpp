@@ -7,6 +7,7 @@
 
 #include <Eigen/SVD>
 #include <cstdio>
+#include <optional>
 
 #include "needlesteer/engine/forward_benchmark.hpp"
 #include "needlesteer/engine/paper_scene.hpp"
@@ -29,6 +30,24 @@ std::vector<ne::Vec3> straightLine(double from, double to, int n) {
 }
 
 double relativeDifference(const ne::Jacobian4x6& a, const ne::Jacobian4x6& b) { return (a - b).norm() / b.norm(); }
+
+// A controller on `scene` (the inserted paper scene), at c = 0.8 of a straight line through the foam
+// along the insertion, primed; nullopt (and a failed expectation) if any of it fails.
+std::optional<ne::InverseController> primedOnTheStraightLine(ne::Scene& scene,
+                                                             const ne::InverseControllerSettings& set) {
+  const auto d = ne::paperSceneDescription();
+  auto traj = ne::Trajectory::embed({{0.001, 0.03, 0.005}, {0.1, 0.03, 0.005}}, d.mesh.tets, d.mesh.restPositions());
+  EXPECT_TRUE(traj.ok()) << traj.error();
+  if (!traj) return std::nullopt;
+  auto ctl = ne::InverseController::create(scene, *traj, set);
+  EXPECT_TRUE(ctl.ok()) << ctl.error();
+  if (!ctl) return std::nullopt;
+  ctl->setC(0.8);
+  const ne::Status primed = ctl->prime();
+  EXPECT_TRUE(primed.ok()) << primed.error();
+  if (!primed) return std::nullopt;
+  return std::move(*ctl);
+}
 
 }  // namespace
 
@@ -104,15 +123,10 @@ TEST(InverseJacobian, FreeNeedleGivesTheRigidBodyJacobianInClosedForm) {
 TEST(InverseJacobian, ConstraintSpaceMatchesMotionSpaceOnTheInsertedPaperScene) {
   auto scene = ne::makeInsertedPaperScene(ne::TissueSolverMode::warped);
   ASSERT_TRUE(scene.ok()) << scene.error();
-  const auto d = ne::paperSceneDescription();
-  auto traj = ne::Trajectory::embed({{0.001, 0.03, 0.005}, {0.1, 0.03, 0.005}}, d.mesh.tets, d.mesh.restPositions());
-  ASSERT_TRUE(traj.ok()) << traj.error();
   ne::InverseControllerSettings set;
   set.keepMotionReference = true;
-  auto ctl = ne::InverseController::create(*scene, *traj, set);
-  ASSERT_TRUE(ctl.ok()) << ctl.error();
-  ctl->setC(0.8);
-  ASSERT_TRUE(ctl->prime().ok());
+  auto ctl = primedOnTheStraightLine(*scene, set);
+  ASSERT_TRUE(ctl);
   const ne::Vec4 before = ctl->objective();
   auto jc = ctl->constraintSpaceJacobian();
   ASSERT_TRUE(jc.ok()) << jc.error();
@@ -142,16 +156,11 @@ TEST(InverseJacobian, MarkerForcesJacobianMatchesMotionSpaceAndIsSofterThanHeldM
   ASSERT_FALSE(observed.empty());
   for (auto& m : observed) m.z() += 0.5e-3;
   scene->setObservations(observed);
-  const auto d = ne::paperSceneDescription();
-  auto traj = ne::Trajectory::embed({{0.001, 0.03, 0.005}, {0.1, 0.03, 0.005}}, d.mesh.tets, d.mesh.restPositions());
-  ASSERT_TRUE(traj.ok()) << traj.error();
   ne::InverseControllerSettings set;
   set.keepMotionReference = true;
   set.markers = ne::JacobianMarkers::forces;
-  auto ctl = ne::InverseController::create(*scene, *traj, set);
-  ASSERT_TRUE(ctl.ok()) << ctl.error();
-  ctl->setC(0.8);
-  ASSERT_TRUE(ctl->prime().ok());
+  auto ctl = primedOnTheStraightLine(*scene, set);
+  ASSERT_TRUE(ctl);
   const int obsRows = scene->rows().rows() - scene->observationRow();
   ASSERT_GT(obsRows, 0);
   ASSERT_GT(scene->lambda().tail(obsRows).norm(), 0.0);
@@ -168,10 +177,8 @@ TEST(InverseJacobian, MarkerForcesJacobianMatchesMotionSpaceAndIsSofterThanHeldM
   // The same scene with the markers held (the paper's choice).
   ne::InverseControllerSettings heldSet = set;
   heldSet.markers = ne::JacobianMarkers::held;
-  auto held = ne::InverseController::create(*scene, *traj, heldSet);
-  ASSERT_TRUE(held.ok()) << held.error();
-  held->setC(0.8);
-  ASSERT_TRUE(held->prime().ok());
+  auto held = primedOnTheStraightLine(*scene, heldSet);
+  ASSERT_TRUE(held);
   auto jh = held->constraintSpaceJacobian();
   ASSERT_TRUE(jh.ok()) << jh.error();
   const Eigen::JacobiSVD<ne::Jacobian4x6> sf(*jc), sh(*jh);

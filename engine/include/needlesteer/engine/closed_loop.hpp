@@ -75,9 +75,9 @@ struct Scenario {
 };
 
 // The built-in scenario `paper` (§VI-A): the paper's foam and needle (paper_scene.hpp), ν = 0.45,
-// μ_n = 0.1, d_n = 7 mm, 25 markers, warped tissue solver with step length 0.7, the plant's foam fixed
-// at its corners only and the controller's J taken with the markers' forces, and a curved planar trajectory in the
-// foam's mid-plane z = 5 mm from just inside the entry (1, 30, 5) mm to 80 mm depth:
+// μ_n = 0.1, d_n = 7 mm, 25 markers, warped tissue solver with step length 0.7, the plant's foam
+// fixed at its corners only, the controller's J taken with the markers' forces, and a curved planar
+// trajectory in the foam's mid-plane z = 5 mm from just inside the entry (1, 30, 5) mm to 80 mm depth:
 // y = 30 mm + 10 mm (x / 80 mm)², ending 10 mm off the straight line. A straight insertion would hit
 // the obstacle, a vertical cylinder of radius 3 mm at (60, 30) mm; the curve passes 2.6 mm clear of it.
 // The needle cannot bend that much by itself in this foam: the robot must deform the foam.
@@ -86,10 +86,11 @@ Scenario paperScenario();
 std::vector<Vec3> paperTrajectory(double depth = 0.080, double lateralOffset = 0.010, int points = 17);
 
 // Sets one value by its dotted key. Model keys (tissue.E, tissue.nu, tissue.cells "24,6,3",
-// solver.tissue, mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed, markers.hold) apply to both
-// simulations, or to one with the prefix "plant." or "controller."; scenario keys: name,
-// trajectory.points "x,y,z;x,y,z;...", trajectory.paper "depth,offset", obstacle "x,y,z,r" or "none",
-// max_commands, controller.eta, controller.max_speed, controller.jacobian_markers (held|forces), loop.mode (synchronous|threaded), loop.robot_ticks.
+// solver.tissue, solver.step_length, mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed,
+// markers.hold) apply to both simulations, or to one with the prefix "plant." or "controller.";
+// scenario keys: name, trajectory.points "x,y,z;x,y,z;...", trajectory.paper "depth,offset", obstacle
+// "x,y,z,r" or "none", max_commands, controller.eta, controller.max_speed, controller.jacobian_markers
+// (held|forces), loop.mode (synchronous|threaded), loop.robot_ticks.
 // An unknown key or a bad value is an error naming it.
 Status applyOverride(Scenario& scenario, const std::string& key, const std::string& value);
 Status applyOverride(ModelParameters& model, const std::string& key, const std::string& value);

@@ -67,8 +67,8 @@ class CorotationalBeamModel {
   // Elastic energy ½ Σ dᵀ K d of the natural deformations d.
   double strainEnergy() const;
 
-  // x ← x + Δx, q ← exp(Δθ) q (renormalised); dx of size dofCount().
-  void applyIncrement(const Eigen::Ref<const VecX>& dx);
+  // x ← x + s Δx, q ← exp(s Δθ) q (renormalised); dx of size dofCount(), s the step length.
+  void applyIncrement(const Eigen::Ref<const VecX>& dx, double scale = 1.0);
 
   BeamState saveState() const { return {positions_, orientations_}; }
   // Rejects a state of another size or with non-finite values, leaving the model unchanged.

@@ -154,6 +154,8 @@ class InverseController {
                     CorotationalBeamModel needle);
   Status forwardStep(const Pose& pose, CommandTimes& times);
   Vec6 solveCommand(const Jacobian4x6& j, const Vec4& e) const;
+  // JacobianMarkers::forces and observation rows in the last step's problem.
+  bool keepsMarkerForces() const;
   void updateStatus(CommandReport& report);
 
   Scene* scene_;
@@ -170,7 +172,7 @@ class InverseController {
   // Work buffers of the constraint-space Jacobian.
   Eigen::VectorXd deltaFree_, lambda_, needleDx_, tissueDx_;
   GaussSeidelSolver freeMarkers_;  // JacobianMarkers::forces: the rows before the observations
-  Eigen::VectorXd reducedFree_, reducedLambda_;
+  Eigen::VectorXd markerShift_, reducedFree_, reducedLambda_;  // W_RΩ λ_Ω, δ_free,R + it, λ_R
   std::vector<int> trajectoryNodes_;  // the tissue nodes the objective reads (the trajectory's)
   double lastSolveMs_ = 0;
   int lastSolves_ = 0;

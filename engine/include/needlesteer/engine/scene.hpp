@@ -120,7 +120,6 @@ class Scene {
   // full step would have reached is x̄ + these (InverseController reads them).
   const Eigen::VectorXd& lastNeedleIncrement() const { return needleDx_; }
   const Eigen::VectorXd& lastTissueIncrement() const { return tissueDx_; }
-  double stepLength() const { return stepLength_; }
 
   SceneState saveState() const;
   // The same into s, reusing its storage (every step keeps one to roll back to: 2592 rotations).

@@ -58,8 +58,8 @@ class TissueSystem {
   // modes this costs 3·|nodes| × 3m instead of 3N × 3m (m: the nodes H_v touches). Allocates nothing
   // once dx has its size.
   void response(const Eigen::VectorXd& lambda, const std::vector<int>& nodes, Eigen::VectorXd& dx) const;
-  // x ← x + dx (fixed nodes never move).
-  void applyIncrement(const Eigen::VectorXd& dx);
+  // x ← x + s dx (fixed nodes never move), s the step length.
+  void applyIncrement(const Eigen::VectorXd& dx, double scale = 1.0);
   long factorNonZeros() const { return (mode_ == TissueSolverMode::exact ? chol_ : restChol_).factorNonZeros(); }
   // pcg mode: relative residual to reach, and the iterations the last solve took.
   void setPcgTolerance(double tol) { pcgTolerance_ = tol; }
