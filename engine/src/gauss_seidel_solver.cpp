@@ -397,8 +397,9 @@ double GaussSeidelSolver::sweep(const Eigen::MatrixXd& W, const std::vector<Cons
         break;
       }
       case ConstraintLaw::Sliding: {
-        // Authors' insertion law: the axial force is μ_n times the axial component of the force that
-        // would stick the whole block (3×3 inverse); the lateral rows are then solved exactly.
+        // The insertion law: the axial force is μ_n times the axial component of the force that would
+        // stick the whole block (3×3 inverse); the lateral rows are then solved exactly. (The authors'
+        // code adds μ_n times that correction to the current force, which converges to sticking.)
         const Eigen::Vector3d e = freeViolation<3>(W, deltaFree, lambda, f);
         const auto Wbb = W.block<3, 3>(f, f);
         Eigen::Vector3d next;

@@ -228,6 +228,26 @@ TEST(ConstraintSolver, SlidingLawDecoupled) {
   }
 }
 
+// The law is a fixed point, λ_a = μ_n × the sticking force, whatever the start and the tolerance.
+// The authors' update (μ_n times the correction added to the current force, an under-relaxation)
+// would stay at the sticking force when started there, and stop nearer to it at a looser tolerance.
+TEST(ConstraintSolver, SlidingLawIgnoresTheWarmStartAndTheTolerance) {
+  const Eigen::Vector3d w(4e-3, 2e-3, 3e-3);
+  const Eigen::Matrix3d W = w.asDiagonal();
+  const Eigen::Vector3d deltaFree(1e-3, -2e-3, 5e-4);
+  const double sticking = -deltaFree(0) / w(0), mu = 0.3;
+  for (const double tolerance : {1e-7, 1e-13}) {
+    auto solver = tightSolver(tolerance, /*direct=*/false);
+    ASSERT_TRUE(solver.prepare(W, {{ConstraintLaw::Sliding, 0, 3, mu}}).ok());
+    Eigen::VectorXd lambda(3);
+    lambda << sticking, -deltaFree(1) / w(1), -deltaFree(2) / w(2);  // the sticking forces
+    const auto report = solver.solve(deltaFree, lambda);
+    ASSERT_TRUE(report.ok()) << (report.ok() ? "" : report.error());
+    // Within a tolerance's worth of violation of μ_n × sticking: (1 − μ_n) sticking is far outside.
+    EXPECT_NEAR(lambda(0), mu * sticking, 2 * tolerance / w(0)) << "tolerance " << tolerance;
+  }
+}
+
 TEST(ConstraintSolver, SlidingLawCoupledLimits) {
   // Four coupled sliding points: μ_n = 1 is the bilateral solution of all rows; μ_n = 0 is the
   // bilateral solution of the lateral rows alone, with no axial force.

@@ -16,9 +16,12 @@ enum class ConstraintLaw {
   UnilateralFriction,
   // Three rows: needle axis, then two lateral directions (the sliding constraint H_ψ). The lateral
   // rows are bilateral; the axial force is μ_n times the axial force that would stick the point
-  // (the authors' axial resistance coefficient μ_n ∈ [0, 1]: 0 slides freely, 1 sticks). Not Coulomb:
-  // the resistance is proportional to the would-be slip, not to a normal force, so a point slips by
-  // (1 − μ_n) of its free axial violation when W is decoupled.
+  // (the paper's penetration resistance coefficient μ_n ∈ [0, 1]: 0 slides freely, 1 sticks). Not
+  // Coulomb: the resistance is proportional to the would-be slip, not to a normal force, so a point
+  // slips by (1 − μ_n) of its free axial violation when W is decoupled. This is the law's fixed
+  // point, independent of the solver's tolerance and iterations. The authors' public code scales
+  // the Gauss-Seidel increment by μ_n instead (an under-relaxation whose fixed point is sticking);
+  // docs/validation.md, "Known deviations", says why that is not used.
   Sliding,
 };
 
