@@ -488,7 +488,8 @@ Status runSynchronous(Loop& L) {
     auto r = timedCommand(L, k, controllerSeconds);
     if (!r) return makeError(r.error());
     status = r->status;
-    if (status != ControllerStatus::progressing) {
+    // A stuck controller's last command is not executed; the one that reached the target is.
+    if (status == ControllerStatus::stuck) {
       rep.message = r->message;
       break;
     }
@@ -523,6 +524,10 @@ Status runSynchronous(Loop& L) {
     L.ctlScene->setObservations(L.observe(scenario.plant.markerLatency));
     L.record(s, *ps);
     if (L.cancelled) break;
+    if (status == ControllerStatus::reached) {
+      rep.message = r->message;
+      break;
+    }
   }
   conclude(L, status, plantFailed, static_cast<int>(rep.samples.size()), controllerSeconds, phases, wall0);
   return {};
@@ -695,7 +700,7 @@ Status runThreaded(Loop& L) {
     auto r = timedCommand(L, k, controllerSeconds);
     if (!r) return makeError(r.error());
     status = r->status;
-    if (status != ControllerStatus::progressing) {
+    if (status == ControllerStatus::stuck) {  // as in the synchronous loop: not executed
       rep.message = r->message;
       break;
     }
@@ -705,6 +710,10 @@ Status runThreaded(Loop& L) {
       std::lock_guard<std::mutex> lock(sh.mutex);
       sh.command = L.ctlScene->robotPose();
       sh.commandIndex = k;
+    }
+    if (status == ControllerStatus::reached) {  // the robot thread still moves to it, then stops
+      rep.message = r->message;
+      break;
     }
   }
   joiner.join(true);

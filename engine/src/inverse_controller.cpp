@@ -105,10 +105,19 @@ Status InverseController::forwardStep(const Pose& pose, CommandTimes& times) {
   // p̄ for the next Jacobian: the needle and tissue before this step.
   if (Status st = prevNeedle_.restoreState(scene_->needle().saveState()); !st) return st;
   prevTissue_ = scene_->tissue().positions();
-  if (settings_.keepMotionReference) prevFull_ = scene_->saveState();
+  if (settings_.keepMotionReference) {
+    prevFull_ = scene_->saveState();
+    prevObservations_ = scene_->observations().observations();
+  }
+  // A failed step is rolled back to the state it started from, which already holds the new pose:
+  // the robot pose goes back too, so that nothing downstream reads a pose the model never reached.
+  const Pose before = scene_->robotPose();
   scene_->setRobotPose(pose);
   auto r = scene_->step();
-  if (!r) return makeError(r.error());
+  if (!r) {
+    scene_->setRobotPose(before);
+    return makeError(r.error());
+  }
   times.fm += r->times.freeMotion;
   times.cd += r->times.constraintDefinition;
   times.cc += r->times.compliance;
@@ -197,6 +206,15 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
   // JacobianMarkers::forces: the perturbed steps without H_Ω, its last forces λ_Ω applied as the
   // constant nodal loads H_Ωᵀ λ_Ω (the same linear system as the constraint-space re-solve).
   const bool forces = keepsMarkerForces();
+  // The markers that arrived since the last step wait until J is taken: all seven steps re-run that
+  // step with its own markers, so that the last one gives back the state bit for bit.
+  std::vector<Vec3> arrived = s.observations().observations();
+  s.setObservations(prevObservations_);
+  struct PutBack {
+    Scene& scene;
+    std::vector<Vec3>& markers;
+    ~PutBack() { scene.setObservations(std::move(markers)); }
+  } putBack{s, arrived};
   std::vector<Vec3> observed;
   Eigen::VectorXd loads;
   if (forces) {
@@ -332,12 +350,22 @@ Result<CommandReport> InverseController::command() {
   rep.jacobian = *j;
   // Line 14, then lines 15–18 (with the next linearisation, see the header).
   rep.command = solveCommand(*j, e);
+  if (!rep.command.allFinite()) {  // never reached with a finite J and e; checked before anything moves
+    status_ = ControllerStatus::stuck;
+    message_ = "the command is not finite: nothing was sent";
+    rep.command.setZero();
+    rep.status = status_;
+    rep.message = message_;
+    rep.c = c_;
+    return rep;
+  }
   Pose next = scene_->robotPose();
   next.position += rep.command.head<3>();
   next.orientation = (expMap(rep.command.tail<3>()) * next.orientation).normalized();
   if (Status st = forwardStep(next, rep.times); !st) {
     status_ = ControllerStatus::stuck;
     message_ = "simulation step failed (rolled back, the robot stays): " + st.error();
+    rep.command.setZero();  // not applied
     rep.status = status_;
     rep.message = message_;
     rep.c = c_;

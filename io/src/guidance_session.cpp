@@ -30,7 +30,8 @@ engine::Result<std::unique_ptr<GuidanceSession>> GuidanceSession::start(Guidance
   if (engine::Status st = engine::validate(options.scenario); !st) return engine::makeError("guidance: " + st.error());
   if (!(options.frameRate > 0)) return engine::makeError("guidance: the frame rate must be positive");
   if (options.simulationStateEvery < 1) return engine::makeError("guidance: simulation_state_every must be at least 1");
-  if (!(options.startTolerance > 0) || !(options.startAngleTolerance > 0) || !(options.maxLag > 0))
+  if (!(options.startTolerance > 0) || !(options.startAngleTolerance > 0) || !(options.maxLag > 0) ||
+      !(options.maxLagAngle > 0))
     return engine::makeError("guidance: the robot's start tolerances and lag limit must be positive");
   // A robot moves in real time: the commands are paced at the controller's period (the threaded loop of
   // Fig. 6), never computed faster than the robot can follow.
@@ -70,6 +71,7 @@ void GuidanceSession::pause() {
 
 void GuidanceSession::hold(const std::string& why) {
   if (pause_.exchange(true)) return;  // paused already: the first reason stands
+  ++pauses_;
   setReason(why);
   event("pause", why);
 }
@@ -170,8 +172,9 @@ void GuidanceSession::onCommand(int k, const engine::CommandReport& r, const eng
     c.depth = r.depth;
     recording_->add(std::move(c));
   }
-  // Nothing goes to the robot once the operator paused or stopped, or while tracking is stale.
-  if (cancel_ || pause_) return;
+  // Nothing goes to the robot once the operator paused or stopped, or while tracking is stale, and
+  // nothing from a controller that is stuck (its command is recorded, not executed).
+  if (cancel_ || pause_ || r.status == engine::ControllerStatus::stuck) return;
   if (options_.trackingFresh && !options_.trackingFresh()) {
     hold("tracking data stale");
     return;
@@ -192,6 +195,10 @@ void GuidanceSession::followWithRobot(const engine::Pose& commandedModel) {
   RobotLink& robot = *options_.robot;
   const RobotState rs = robot.state();
   const engine::Pose commanded = toRobot(commandedModel);
+  if (const int p = pauses_.load(); p != pausesSeen_) {  // the robot is checked afresh after a pause
+    pausesSeen_ = p;
+    following_ = false;
+  }
   if (rs == RobotState::paused) {
     following_ = false;
     hold("the robot was paused");
@@ -221,6 +228,12 @@ void GuidanceSession::followWithRobot(const engine::Pose& commandedModel) {
   } else if (apart > options_.maxLag) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "the robot lags %.2f mm behind the commands (limit %.2f mm)", apart * 1e3, options_.maxLag * 1e3);
+    refuse(buf);
+    return;
+  } else if (turned > options_.maxLagAngle) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the robot is turned %.2f° from the commands (limit %.2f°)", turned * 180 / std::numbers::pi,
+                  options_.maxLagAngle * 180 / std::numbers::pi);
     refuse(buf);
     return;
   }
@@ -283,11 +296,11 @@ engine::Result<engine::ClosedLoopReport> GuidanceSession::runWithExternalPlant()
     auto r = controller->command();
     if (!r) return engine::makeError("controller, command " + std::to_string(k) + ": " + r.error());
     status = r->status;
-    if (status != engine::ControllerStatus::progressing) {
+    if (status == engine::ControllerStatus::stuck) {
       rep.message = r->message;
       break;
     }
-    onCommand(k, *r, scene->robotPose());
+    onCommand(k, *r, scene->robotPose());  // the command that reaches the target is executed too
     engine::ClosedLoopSample s;
     s.command = k;
     s.depth = r->depth;

@@ -352,15 +352,27 @@ void IgtlRobotLink::handleTarget(const engine::Pose& target) {
 
 void IgtlRobotLink::handleMessage(const IgtlMessage& m) {
   const std::string& type = m.header.type;
+  // A message that cannot be read is skipped and reported; it is no sign of life.
+  const auto reject = [&](std::string why) {
+    {
+      std::lock_guard lock(poseMutex_);
+      ++counters_.rejected;
+    }
+    RobotEvent e;
+    e.kind = RobotEventKind::rejected;
+    e.text = type + " " + m.header.deviceName + ": " + std::move(why);
+    push(std::move(e));
+  };
   if (type == "TRANSFORM" && m.header.deviceName == config_.poseDevice) {
     auto t = decodeTransform(m);
-    if (!t) {
-      RobotEvent e;
-      e.kind = RobotEventKind::rejected;
-      e.text = t.error();
-      push(std::move(e));
-      return;
-    }
+    if (!t) return reject(t.error());
+    // A rotation, within float32 rounding: anything else (a zero or sheared block) would be read as
+    // some arbitrary orientation by the quaternion conversion.
+    const Eigen::Matrix3d r = t->matrix.topLeftCorner<3, 3>();
+    const double offOrthonormal = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (!(offOrthonormal < 1e-3) || !(r.determinant() > 0))
+      return reject("the pose's rotation part is not a rotation (|RᵀR − I| = " + std::to_string(offOrthonormal) +
+                    ", det = " + std::to_string(r.determinant()) + ")");
     const engine::Pose pose = poseFromMatrixMm(t->matrix);
     // Only a pose newer than the last one shows a live controller (a frozen one may re-send its last).
     if (t->timestamp > lastPoseStamp_) {
@@ -391,11 +403,12 @@ void IgtlRobotLink::handleMessage(const IgtlMessage& m) {
     std::uint64_t id = 0;
     const std::string& d = m.header.deviceName;
     const auto [ptr, ec] = std::from_chars(d.data() + 4, d.data() + d.size(), id);
-    if (!s || ec != std::errc() || ptr != d.data() + d.size()) return;
+    if (!s) return reject(s.error());
+    if (ec != std::errc() || ptr != d.data() + d.size()) return reject("an acknowledgement without a command number");
     handleAck(id, s->text);
   } else if (type == "STATUS") {
     auto st = decodeStatus(m);
-    if (!st) return;
+    if (!st) return reject(st.error());
     RobotEvent e;
     e.kind = RobotEventKind::status;
     e.status = *st;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 
@@ -268,6 +269,75 @@ TEST(InverseController, HighAxialResistanceEndsStuckWithoutDiverging) {
   EXPECT_FALSE(r.message.empty());
   EXPECT_TRUE(r.finite);
   EXPECT_LT(r.commands, 1000);
+}
+
+// Bit for bit: the tissue, its rotations, the needle, the forces and the robot pose.
+void expectSameState(const ne::SceneState& a, const ne::SceneState& b, const char* what) {
+  EXPECT_TRUE(a.tissue.cwiseEqual(b.tissue).all()) << what;
+  EXPECT_TRUE(a.needle.positions.cwiseEqual(b.needle.positions).all()) << what;
+  ASSERT_EQ(a.needle.orientations.size(), b.needle.orientations.size()) << what;
+  for (std::size_t i = 0; i < a.needle.orientations.size(); ++i)
+    EXPECT_EQ(a.needle.orientations[i].coeffs(), b.needle.orientations[i].coeffs()) << what << ", needle node " << i;
+  ASSERT_EQ(a.tissueRotations.size(), b.tissueRotations.size()) << what;
+  for (std::size_t i = 0; i < a.tissueRotations.size(); ++i)
+    EXPECT_EQ(a.tissueRotations[i], b.tissueRotations[i]) << what << ", element " << i;
+  ASSERT_EQ(a.lambda.size(), b.lambda.size()) << what;
+  EXPECT_TRUE(a.lambda.cwiseEqual(b.lambda).all()) << what;
+  EXPECT_EQ(a.robot.position, b.robot.position) << what;
+  EXPECT_EQ(a.robot.orientation.coeffs(), b.robot.orientation.coeffs()) << what;
+}
+
+// A command whose step fails is rolled back: the robot pose stays where it was (the rolled-back
+// state was saved with the new pose already set), and the report carries no command to execute.
+TEST(InverseController, AFailedStepLeavesTheRobotWhereItWasAndReportsNoCommand) {
+  auto scene = ne::makeInsertedPaperScene(ne::TissueSolverMode::warped);
+  ASSERT_TRUE(scene.ok()) << scene.error();
+  auto ctl = primedOnTheStraightLine(*scene, {});
+  ASSERT_TRUE(ctl);
+  for (int k = 0; k < 3; ++k) {
+    auto r = ctl->command();
+    ASSERT_TRUE(r.ok()) << r.error();
+    ASSERT_EQ(r->status, ne::ControllerStatus::progressing) << r->message;
+    ASSERT_GT(r->command.head<3>().norm(), 0.0);
+  }
+  const ne::SceneState before = scene->saveState();
+  // Non-finite loads on the needle make the next free motion non-finite: the step fails.
+  scene->setNeedleLoads(Eigen::VectorXd::Constant(6 * scene->needle().nodeCount(), std::nan("")));
+  auto r = ctl->command();
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r->status, ne::ControllerStatus::stuck);
+  EXPECT_NE(r->message.find("rolled back"), std::string::npos) << r->message;
+  EXPECT_EQ(r->command, ne::Vec6::Zero());
+  expectSameState(scene->saveState(), before, "after the failed step");
+}
+
+// The closed loop sets new markers between commands. Motion space re-runs the last step seven times;
+// with the new markers its last run would leave a different state than the one the command started
+// from (by 0.2 mm here). It re-runs that step with its own markers, so the state comes back bit for bit,
+// and the new markers are still there for the next step.
+TEST(InverseJacobian, MotionSpaceLeavesTheStateAsItWasWhenNewMarkersArrived) {
+  auto scene = ne::makeInsertedPaperScene(ne::TissueSolverMode::warped);
+  ASSERT_TRUE(scene.ok()) << scene.error();
+  std::vector<ne::Vec3> markers;
+  for (const auto& m : scene->observations().modelPoints()) markers.push_back(m.position(scene->tissue().positions()));
+  ASSERT_FALSE(markers.empty());
+  scene->setObservations(markers);
+  for (const ne::JacobianMarkers mode : {ne::JacobianMarkers::held, ne::JacobianMarkers::forces}) {
+    ne::InverseControllerSettings set;
+    set.space = ne::JacobianSpace::motion;
+    set.markers = mode;
+    auto ctl = primedOnTheStraightLine(*scene, set);
+    ASSERT_TRUE(ctl);
+    std::vector<ne::Vec3> next = markers;
+    for (auto& m : next) m += ne::Vec3(0, 0.2e-3, 0);
+    scene->setObservations(next);
+    const ne::SceneState before = scene->saveState();
+    auto j = ctl->motionSpaceJacobian();
+    ASSERT_TRUE(j.ok()) << j.error();
+    expectSameState(scene->saveState(), before, mode == ne::JacobianMarkers::held ? "held" : "forces");
+    EXPECT_EQ(scene->observations().observations(), next);
+    scene->setObservations(markers);
+  }
 }
 
 TEST(InverseController, RejectsBadSettings) {

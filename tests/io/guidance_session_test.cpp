@@ -351,3 +351,94 @@ TEST(GuidanceSession, ARealFoamInTheTrackersOwnFrameIsRegisteredAndFollowed) {
 
 }  // namespace
 }  // namespace needlesteer::io
+
+namespace needlesteer::io {
+namespace {
+
+// μ_n = 1 in the plant and the controller: the controller ends stuck. Its last command is recorded
+// but not sent: the robot gets one target per executed command, none from the stuck controller.
+TEST(GuidanceSession, AStuckControllerSendsTheRobotNothingMore) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(3000);
+  ASSERT_TRUE(engine::applyOverride(o.scenario, "mu_n", "1").ok());
+  auto robot = robotAtTheNeedleBase(o.scenario);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  ASSERT_TRUE(test::bringToInserting(link));
+  o.robot = &link;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE((*s)->wait(60s));
+  const engine::ClosedLoopReport& rep = (*s)->result()->value();
+  ASSERT_EQ(rep.status, "stuck") << rep.message;
+  const auto executed = static_cast<std::uint64_t>(rep.commands);
+  ASSERT_GT(executed, 0u);
+  // The targets travel over the loopback socket: wait until the executed ones are in, then make sure
+  // no further one follows.
+  EXPECT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= executed; }, 2000ms));
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ((*robot)->robot().targetsReceived(), executed);
+}
+
+// Paused, the robot is moved 2 mm aside (its pendant, a restart elsewhere). On resume it is checked
+// at the commanded pose again, as at the start, instead of being sent the next target from there.
+TEST(GuidanceSession, ARobotMovedDuringAPauseGetsNoFurtherTarget) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(3000);
+  auto robot = robotAtTheNeedleBase(o.scenario);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  ASSERT_TRUE(test::bringToInserting(link));
+  o.robot = &link;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 5; }, 60s));
+  (*s)->pause();
+  ASSERT_TRUE(test::waitFor([&] { return (*s)->state() == GuidanceState::paused; }, 5s));
+  std::this_thread::sleep_for(200ms);  // a command under way when the pause came is sent still
+  const std::optional<engine::Pose> at = link.lastPose();
+  ASSERT_TRUE(at);
+  engine::Pose aside = *at;
+  aside.position.y() += 0.002;
+  ASSERT_TRUE(link.sendTarget(aside));
+  const bool moved = test::waitFor([&] {
+    const auto p = link.lastPose();
+    return p && (p->position - aside.position).norm() < 1e-4;
+  }, 3000ms);
+  ASSERT_TRUE(moved) << "the robot is " << (link.lastPose()->position - aside.position).norm() * 1e3
+                     << " mm from where it was sent, state " << robotStateName(link.state());
+  const auto before = (*robot)->robot().targetsReceived();
+  (*s)->resume();
+  ASSERT_TRUE((*s)->wait(10s));
+  EXPECT_EQ((*s)->result()->value().status, "cancelled");
+  const std::string why = (*s)->reason();
+  EXPECT_EQ(why.rfind("the robot is ", 0), 0u) << why;  // "... 2.0x mm and 0.0x° from the insertion's pose"
+  EXPECT_NE(why.find("not following"), std::string::npos) << why;
+  EXPECT_EQ((*robot)->robot().targetsReceived(), before);
+}
+
+// A robot that does not follow the rotations: its orientation falls behind while its position keeps
+// up. The session stops on the angle, as it does on a position lag.
+TEST(GuidanceSession, ARobotThatDoesNotTurnStopsTheSession) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(600);
+  o.maxLagAngle = 0.002;  // 0.11°: a few commands' rotation
+  RobotSimOptions sim;
+  sim.home = engine::sceneDescription(o.scenario.plant).needleBase;
+  sim.maxAngularSpeed = 1e-6;  // rad/s: it practically does not turn
+  auto robot = SimulatedRobotLink::create(sim);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  ASSERT_TRUE(test::bringToInserting(link));
+  o.robot = &link;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE((*s)->wait(60s));
+  EXPECT_EQ((*s)->result()->value().status, "cancelled");
+  const std::string why = (*s)->reason();
+  EXPECT_EQ(why.rfind("the robot is turned ", 0), 0u) << why;
+  EXPECT_LT((*s)->result()->value().commands, 600);
+}
+
+}  // namespace
+}  // namespace needlesteer::io

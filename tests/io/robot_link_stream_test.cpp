@@ -63,6 +63,36 @@ TEST(RobotLinkStream, AWrongSizedPoseIsRejectedAndTheLinkCarriesOn) {
   EXPECT_EQ(p.link->state(), RobotState::connected);
 }
 
+// A pose whose 3×3 block is not a rotation (all zeros, sheared, a reflection) would turn into some
+// arbitrary orientation (the zero block reads as 180° about x): it is rejected, as are a STATUS too
+// short to read and an acknowledgement without a command number. None of them counts as a pose.
+TEST(RobotLinkStream, NonRotationsAndUnreadableStatusOrAcksAreRejectedAndReported) {
+  Peer p;
+  auto transform = [&](const Eigen::Matrix3d& r, double xMm) {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.topLeftCorner<3, 3>() = r;
+    m(0, 3) = xMm;
+    return *encodeTransform({p.config.poseDevice, m, igtlNow()});
+  };
+  Eigen::Matrix3d sheared = Eigen::Matrix3d::Identity();
+  sheared(0, 1) = 0.25;
+  p.send(transform(Eigen::Matrix3d::Zero(), 1.0));
+  p.send(transform(sheared, 2.0));
+  p.send(transform(Eigen::Vector3d(1, 1, -1).asDiagonal(), 3.0));  // orthonormal, but a mirror
+  p.send(test::handMessage(1, "STATUS", p.config.statusDevice, std::vector<std::uint8_t>(20, 0)));
+  p.send(*encodeString({"ACK_x", "START"}));
+  p.send(p.pose(4.0));
+  ASSERT_TRUE(p.until([&] { return p.count(RobotEventKind::pose) == 1; }));
+  ASSERT_TRUE(p.until([&] { return p.count(RobotEventKind::rejected) == 5; }));
+  EXPECT_EQ(p.link->counters().rejected, 5u);
+  EXPECT_EQ(p.link->counters().poses, 1u);
+  const auto last = p.link->lastPose();
+  ASSERT_TRUE(last);
+  EXPECT_NEAR(last->position.x(), 4e-3, 1e-9);
+  EXPECT_NEAR(last->orientation.angularDistance(engine::Quat::Identity()), 0.0, 1e-9);
+  EXPECT_EQ(p.link->state(), RobotState::connected);
+}
+
 TEST(RobotLinkStream, AnOversizedMessageClosesTheConnectionCleanly) {
   RobotLinkConfig c;
   c.maxBodySize = 1 << 20;

@@ -122,13 +122,16 @@ class InverseController {
   static Result<InverseController> create(Scene& scene, Trajectory trajectory, InverseControllerSettings settings = {});
 
   // One command (see the header comment). Once reached or stuck, returns that status and moves nothing.
+  // A command whose step fails leaves the robot pose where it was and reports a zero command.
   Result<CommandReport> command();
 
   // The first Scene::step() with the current pose that gives the linearisation; command() calls it
   // when needed.
   Status prime();
 
-  // J about the current pose and the linearisation left by the last step (call after prime()).
+  // J about the current pose and the linearisation left by the last step (call after prime()). Both
+  // leave the scene as they found it; motion space re-runs the last step with that step's markers,
+  // also when new observations arrived since.
   Result<Jacobian4x6> constraintSpaceJacobian();
   Result<Jacobian4x6> motionSpaceJacobian();
 
@@ -169,6 +172,7 @@ class InverseController {
   CorotationalBeamModel prevNeedle_;
   Eigen::Matrix3Xd prevTissue_;
   std::optional<SceneState> prevFull_;
+  std::vector<Vec3> prevObservations_;  // the markers of the last step (motion space re-runs it)
   // Work buffers of the constraint-space Jacobian.
   Eigen::VectorXd deltaFree_, lambda_, needleDx_, tissueDx_;
   GaussSeidelSolver freeMarkers_;  // JacobianMarkers::forces: the rows before the observations

@@ -45,7 +45,8 @@ struct GuidanceOptions {
   Eigen::Isometry3d robotFromModel = Eigen::Isometry3d::Identity();
   double startTolerance = 0.001;         // the robot within this of the first command's pose [m] ...
   double startAngleTolerance = 0.0175;   // ... and angle [rad] (1°), or the session stops
-  double maxLag = 0.005;                 // the robot more than this behind the command: stop [m]
+  double maxLag = 0.005;                 // the robot more than this behind the command: stop [m] ...
+  double maxLagAngle = 0.05;             // ... or turned more than this from it [rad] (2.9°)
   // Polled before each command: false pauses the session (stale tracking data).
   std::function<bool()> trackingFresh;
   // The real foam: when set (a robot is required), no plant is simulated. Each command, the controller
@@ -135,6 +136,10 @@ class GuidanceSession {
   // The simulation thread's (hooks.command; in the threaded loop the plant has its own thread):
   bool robotWasMoving_ = false;
   bool following_ = false;            // the robot was checked at the commanded pose and follows since
+  // Pauses begun (hold()); after one, the robot is checked at the commanded pose again before it
+  // gets a target: it may have been stopped, restarted, moved or turned meanwhile.
+  std::atomic<int> pauses_{0};
+  int pausesSeen_ = 0;  // worker thread
   std::vector<double> commandTimes_;  // wall times of the last second's commands
   std::atomic<double> commandsPerSecond_{0};  // read by the plant's thread
   int plantSteps_ = 0;                // worker thread
