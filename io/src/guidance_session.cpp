@@ -214,6 +214,8 @@ void GuidanceSession::followWithRobot(const engine::Pose& commandedModel) {
     refuse("the robot sends no pose: the insertion cannot follow it");
     return;
   }
+  // Where the real robot was when this command was checked (its frame), for the incident record.
+  if (recording_) recording_->add(RobotPoseSample{recording_->now(), *at, "robot"});
   const double apart = (at->position - commanded.position).norm();
   const double turned = at->orientation.angularDistance(commanded.orientation);
   if (!following_) {

@@ -417,6 +417,36 @@ TEST(GuidanceSession, ARobotMovedDuringAPauseGetsNoFurtherTarget) {
   EXPECT_EQ((*robot)->robot().targetsReceived(), before);
 }
 
+// With a robot, the recording holds where the real robot was: one pose of source `robot` per command
+// it was sent, each within the lag limit of the target that followed it.
+TEST(GuidanceSession, TheRecordingHoldsTheRealRobotsPoses) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(40);
+  o.recordingPath = tempFile("robot.nsrec").string();
+  auto robot = robotAtTheNeedleBase(o.scenario);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  ASSERT_TRUE(test::bringToInserting(link));
+  o.robot = &link;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE((*s)->wait(60s));
+  ASSERT_TRUE((*s)->result()->ok());
+  EXPECT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 40; }, 2000ms));
+  const auto targets = (*robot)->robot().receivedTargets();
+  auto reader = RecordingReader::open(o.recordingPath);
+  ASSERT_TRUE(reader) << reader.error();
+  auto all = reader->samples();
+  ASSERT_TRUE(all) << all.error();
+  std::vector<engine::Pose> seen;
+  for (const auto& p : all->poses)
+    if (p.source == "robot") seen.push_back(p.pose);
+  ASSERT_EQ(seen.size(), 40u);
+  ASSERT_EQ(targets.size(), seen.size());
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    EXPECT_LT((seen[i].position - targets[i].pose.position).norm(), o.maxLag) << "command " << i;
+}
+
 // A robot that does not follow the rotations: its orientation falls behind while its position keeps
 // up. The session stops on the angle, as it does on a position lag.
 TEST(GuidanceSession, ARobotThatDoesNotTurnStopsTheSession) {
