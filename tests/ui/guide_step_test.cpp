@@ -2,6 +2,7 @@
 // (a real OpenIGTLink server on 127.0.0.1) following the commands, the 3D view and the plots updated,
 // and the emergency stop (the toolbar button and Esc) stopping the robot and the session; the session's
 // recording read back by the recording reader.
+#include <algorithm>
 #include <QApplication>
 #include <QDir>
 #include <QFileInfo>
@@ -278,7 +279,13 @@ class GuideStepTest : public QObject {
     QVERIFY(reader);
     auto samples = reader->samples();
     QVERIFY(samples && !samples->poses.empty());
-    QCOMPARE(QString::fromStdString(samples->poses.front().source), QStringLiteral("model"));
+    // The registered model stands for the plant (no simulated plant), and the real robot's own poses.
+    const auto count = [&](const char* source) {
+      return std::count_if(samples->poses.begin(), samples->poses.end(), [&](const auto& p) { return p.source == source; });
+    };
+    QVERIFY(count("model") > 0);
+    QVERIFY(count("robot") > 0);
+    QCOMPARE(count("plant"), std::ptrdiff_t(0));
   }
 
   // A live camera's frames are kept as pixels (JPEG): Replay shows them in that camera's pane.
