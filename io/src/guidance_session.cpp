@@ -159,7 +159,9 @@ void GuidanceSession::onCommand(int k, const engine::CommandReport& r, const eng
   commandsPerSecond_ = static_cast<double>(commandTimes_.size());  // read by the plant's thread
   if (recording_) {
     const double t = recording_->now();
-    recording_->add(RobotCommandSample{t, k, commanded, r.command});
+    // With a robot, robot_commands holds what was sent to it (followWithRobot); without, the
+    // commands that the simulated plant's robot follows.
+    if (!options_.robot) recording_->add(RobotCommandSample{t, k, commanded, r.command});
     ControllerStateSample c;
     c.time = t;
     c.command = k;
@@ -179,7 +181,7 @@ void GuidanceSession::onCommand(int k, const engine::CommandReport& r, const eng
     hold("tracking data stale");
     return;
   }
-  if (options_.robot) followWithRobot(commanded);
+  if (options_.robot) followWithRobot(k, commanded, r.command);
 }
 
 void GuidanceSession::refuse(const std::string& why) {
@@ -191,7 +193,7 @@ void GuidanceSession::refuse(const std::string& why) {
 // The robot follows the commands while it is inserting. It must be where the session thinks it is when it
 // starts following (no chord through the tissue to a far first target), and must keep up; a robot that
 // pauses pauses the session; one that leaves the moving states, refuses a target or lags stops it.
-void GuidanceSession::followWithRobot(const engine::Pose& commandedModel) {
+void GuidanceSession::followWithRobot(int command, const engine::Pose& commandedModel, const engine::Vec6& delta) {
   RobotLink& robot = *options_.robot;
   const RobotState rs = robot.state();
   const engine::Pose commanded = toRobot(commandedModel);
@@ -240,7 +242,11 @@ void GuidanceSession::followWithRobot(const engine::Pose& commandedModel) {
     return;
   }
   robotWasMoving_ = true;
-  if (engine::Status st = robot.sendTarget(commanded); !st) refuse("the robot link refused a target: " + st.error());
+  if (engine::Status st = robot.sendTarget(commanded); !st) {
+    refuse("the robot link refused a target: " + st.error());
+    return;
+  }
+  if (recording_) recording_->add(RobotCommandSample{recording_->now(), command, commanded, delta});
 }
 
 // The controller alone, paced at its period, its observations from the real foam's markers (Fig. 6

@@ -2,6 +2,7 @@
 // recording reader, the operator's controls and the robot link's faults.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <thread>
 
@@ -185,6 +186,7 @@ TEST(GuidanceSession, ARobotAwayFromTheStartGetsNoTarget) {
   RobotSimOptions sim;
   sim.home = engine::sceneDescription(o.scenario.plant).needleBase;
   sim.home.position.y() += 0.010;  // 10 mm aside
+  o.recordingPath = tempFile("away.nsrec").string();
   auto robot = SimulatedRobotLink::create(sim);
   ASSERT_TRUE(robot) << robot.error();
   RobotLink& link = **robot;
@@ -199,6 +201,15 @@ TEST(GuidanceSession, ARobotAwayFromTheStartGetsNoTarget) {
   EXPECT_EQ(why.rfind("the robot is 10.0", 0), 0u) << why;  // 10 mm, less the first command's move
   EXPECT_EQ((*robot)->robot().targetsReceived(), 0u);
   EXPECT_TRUE(test::reachState(link, RobotState::stopped));  // and it was stopped
+  // The recording says the same: no target sent, and where the robot was when it was checked.
+  auto reader = RecordingReader::open(o.recordingPath);
+  ASSERT_TRUE(reader) << reader.error();
+  auto all = reader->samples();
+  ASSERT_TRUE(all) << all.error();
+  EXPECT_TRUE(all->commands.empty());
+  const auto fromRobot = std::find_if(all->poses.begin(), all->poses.end(), [](const auto& p) { return p.source == "robot"; });
+  ASSERT_NE(fromRobot, all->poses.end());
+  EXPECT_NEAR(fromRobot->pose.position.y(), sim.home.position.y(), 1e-6);  // 10 mm aside, as it was
 }
 
 // A robot paused from its own panel pauses the session (no command runs ahead of it).
@@ -418,7 +429,7 @@ TEST(GuidanceSession, ARobotMovedDuringAPauseGetsNoFurtherTarget) {
 }
 
 // With a robot, the recording holds where the real robot was: one pose of source `robot` per command
-// it was sent, each within the lag limit of the target that followed it.
+// it was sent, each within the lag limit of the target that followed it; and the targets it was sent.
 TEST(GuidanceSession, TheRecordingHoldsTheRealRobotsPoses) {
   GuidanceOptions o;
   o.scenario = shortScenario(40);
@@ -445,6 +456,16 @@ TEST(GuidanceSession, TheRecordingHoldsTheRealRobotsPoses) {
   ASSERT_EQ(targets.size(), seen.size());
   for (std::size_t i = 0; i < seen.size(); ++i)
     EXPECT_LT((seen[i].position - targets[i].pose.position).norm(), o.maxLag) << "command " << i;
+  // robot_commands: one per target the link accepted. The link limits the speed of what it puts on
+  // the wire, so the robot read each a little behind (measured: up to 0.12 mm), within the start
+  // tolerance.
+  ASSERT_EQ(all->commands.size(), targets.size());
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    ASSERT_TRUE(all->commands[i].target);
+    EXPECT_LT((all->commands[i].target->position - targets[i].pose.position).norm(), o.startTolerance)
+        << "command " << i;
+    EXPECT_EQ(all->commands[i].command, static_cast<int>(i));
+  }
 }
 
 // A robot that does not follow the rotations: its orientation falls behind while its position keeps

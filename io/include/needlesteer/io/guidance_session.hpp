@@ -128,7 +128,8 @@ class GuidanceSession {
   engine::TetMesh restMesh_;
   std::unique_ptr<RecordingWriter> recording_;
   std::atomic<bool> pause_{false}, cancel_{false}, finished_{false};
-  void followWithRobot(const engine::Pose& commandedModel);
+  // Sends the command's pose to the robot after the checks; records it (robot frame) once sent.
+  void followWithRobot(int command, const engine::Pose& commandedModel, const engine::Vec6& delta);
   void refuse(const std::string& why);
   void hold(const std::string& why);  // pauses (once) and says why
   engine::Pose toRobot(const engine::Pose& model) const;
