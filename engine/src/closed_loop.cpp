@@ -500,9 +500,8 @@ Status runSynchronous(Loop& L) {
     const Pose tried = limitedPose(plantPose, L.ctlScene->robotPose(), L.set.maxSpeed * L.set.period, L.set.maxRotation);
     L.plant->setRobotPose(tried);
     auto ps = L.plant->step();
-    if (!ps) {
+    if (!ps) {  // rolled back, the plant's robot pose included
       ++rep.plantFailures;
-      L.plant->setRobotPose(plantPose);
       if (++plantFailuresInARow > kMaxPlantFailures) {
         plantFailed = "plant, command " + std::to_string(k) + ": " + ps.error();
         break;
@@ -596,9 +595,8 @@ void robotThread(Loop& L, Shared& sh) {
       if (done && ((move <= 1e-15 && rotation <= 1e-12) || ++ticksAfterDone > 100 * ticks)) break;
       L.plant->setRobotPose(tried);
       auto ps = L.plant->step();
-      if (!ps) {
+      if (!ps) {  // rolled back, the plant's robot pose included
         ++L.rep.plantFailures;
-        L.plant->setRobotPose(pose);
         if (++failuresInARow > kMaxPlantFailures) {
           failure = "plant, tick " + std::to_string(t) + ": " + ps.error();
           break;

@@ -109,15 +109,9 @@ Status InverseController::forwardStep(const Pose& pose, CommandTimes& times) {
     prevFull_ = scene_->saveState();
     prevObservations_ = scene_->observations().observations();
   }
-  // A failed step is rolled back to the state it started from, which already holds the new pose:
-  // the robot pose goes back too, so that nothing downstream reads a pose the model never reached.
-  const Pose before = scene_->robotPose();
   scene_->setRobotPose(pose);
-  auto r = scene_->step();
-  if (!r) {
-    scene_->setRobotPose(before);
-    return makeError(r.error());
-  }
+  auto r = scene_->step();  // a failed step puts the robot pose back too
+  if (!r) return makeError(r.error());
   times.fm += r->times.freeMotion;
   times.cd += r->times.constraintDefinition;
   times.cc += r->times.compliance;
@@ -215,11 +209,9 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
     std::vector<Vec3>& markers;
     ~PutBack() { scene.setObservations(std::move(markers)); }
   } putBack{s, arrived};
-  std::vector<Vec3> observed;
   Eigen::VectorXd loads;
   if (forces) {
     const int obs = s.observationRow(), rows = s.rows().rows();
-    observed = s.observations().observations();
     loads = s.tissueLoads();
     const auto hv = s.rows().tissueJacobian(s.tissue().dofCount());
     Eigen::VectorXd f = hv.bottomRows(rows - obs).transpose() * s.lambda().tail(rows - obs);
@@ -237,9 +229,9 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
     if (!r) failure = "controller: motion-space step of perturbation " + std::to_string(i) + ": " + r.error();
     else ei[i] = objectiveAfter(s.lastNeedleIncrement(), s.lastTissueIncrement());  // the whole step
   }
-  if (forces) {  // the markers and loads back, whatever happened above
+  if (forces) {  // the step's markers and loads back, whatever happened above
     s.setTissueLoads(std::move(loads));
-    s.setObservations(std::move(observed));
+    s.setObservations(prevObservations_);
   }
   // Back to p̄ and X: the same step again restores the state and the linearisation.
   if (Status st = s.restoreState(*prevFull_); !st) return makeError(st.error());

@@ -35,6 +35,7 @@ Result<Scene> Scene::create(SceneDescription d) {
   s.observations_ = std::make_unique<ObservationConstraints>(std::move(d.markers));
   if (d.tissueRegularisation > 0) s.tissue_->setRegularisation(s.observations_->carrierNodes(), d.tissueRegularisation);
   s.base_.setTarget(d.needleBase);
+  s.statePose_ = d.needleBase;
   s.bindDistance_ = d.observationBindDistance;
   s.stepLength_ = d.stepLength;
   s.tissue_->setMode(d.tissueSolver);
@@ -123,19 +124,23 @@ Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
 
 Result<StepReport> Scene::step() {
   auto report = attemptStep();
-  if (report || tissue_->mode() == TissueSolverMode::exact) return report;
-  // A fast (approximate) tissue step failed: the state is rolled back; redo this one step exactly.
-  tissue_->useExactForNextStep();
-  auto retried = attemptStep();
-  if (!retried) return makeError(report.error() + "; the exact retry failed too: " + retried.error());
-  retried->exactFallback = true;
-  return retried;
+  if (!report && tissue_->mode() != TissueSolverMode::exact) {
+    // A fast (approximate) tissue step failed: the state is rolled back; redo this one step exactly.
+    tissue_->useExactForNextStep();
+    auto retried = attemptStep();
+    if (retried) retried->exactFallback = true;
+    report = retried ? std::move(retried) : makeError(report.error() + "; the exact retry failed too: " + retried.error());
+  }
+  if (report) statePose_ = base_.target();
+  else base_.setTarget(statePose_);
+  return report;
 }
 
 Result<StepReport> Scene::attemptStep() {
   saveStateInto(rollback_);
-  auto fail = [&](const std::string& why) -> Result<StepReport> {
+  auto fail = [&, statePose = statePose_](const std::string& why) -> Result<StepReport> {
     (void)restoreState(rollback_);
+    statePose_ = statePose;  // the roll-back state holds the pose of this attempt, not the state's
     return makeError("simulation step rolled back: " + why);
   };
   StepReport report;
@@ -197,6 +202,7 @@ Status Scene::restoreState(const SceneState& s) {
   tissue_->setPositions(s.tissue);
   insertion_->restoreState(s.insertion);
   base_.setTarget(s.robot);
+  statePose_ = s.robot;
   lambda_ = s.lambda;
   return {};
 }

@@ -89,7 +89,9 @@ class Scene {
   void setNeedleLoads(Eigen::VectorXd f) { needleLoad_ = std::move(f); }
 
   // One whole step: the five phases, with roll-back to the state before it on any failure. With a fast
-  // tissue solver (warped, pcg), a failed step is redone once with the exact one before failing.
+  // tissue solver (warped, pcg), a failed step is redone once with the exact one before failing. A
+  // failed step also puts the robot pose back to the state's (that of the last step that succeeded,
+  // of restoreState, or the description's needle base): no caller reads a pose the model never reached.
   Result<StepReport> step();
 
   // The phases (§III-D), in order.
@@ -136,6 +138,7 @@ class Scene {
   std::unique_ptr<NeedleInsertion> insertion_;
   std::unique_ptr<ObservationConstraints> observations_;
   RobotBaseConstraint base_;
+  Pose statePose_;  // the robot pose the state was reached with (see step())
   double bindDistance_ = 0.02;
   double sceneSize_ = 1.0;  // [m], for the blow-up check of a step
   GaussSeidelSolver solver_;
