@@ -381,7 +381,9 @@ TEST(RecordingKill, SigkillLeavesEveryCommittedSample) {
   long seen = 0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (std::chrono::steady_clock::now() < deadline) {
-    const std::string n = sqliteText(path, "SELECT count(*) FROM robot_commands");
+    // Read only once the child's file is in WAL mode (its -wal file exists): a reader that holds the
+    // database while the writer switches to WAL makes that switch fail.
+    const std::string n = std::filesystem::exists(path + "-wal") ? sqliteText(path, "SELECT count(*) FROM robot_commands") : "<error>";
     if (n != "<error>") seen = std::stol(n);
     if (seen >= kRows) break;
     int status = 0;
