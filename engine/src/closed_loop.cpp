@@ -214,6 +214,13 @@ Status applyOverride(Scenario& s, const std::string& key, const std::string& val
     s.robotTicks = *v;
     return {};
   }
+  if (key == "loop.max_lead") {
+    auto v = parseInt(key, value, 1);
+    if (!v) return makeError(v.error());
+    if (*v > 10) return badValue(key, value, "expected an integer in [1, 10]");
+    s.maxLead = *v;
+    return {};
+  }
   if (key == "max_commands") {
     auto v = parseInt(key, value, 1);
     if (!v) return makeError(v.error());
@@ -267,6 +274,7 @@ Status validate(const Scenario& s) {
   if (s.trajectory.size() < 2) return makeError("scenario: the trajectory needs at least 2 points");
   if (s.maxCommands < 1) return makeError("scenario: max_commands must be >= 1");
   if (s.robotTicks < 1 || s.robotTicks > 100) return makeError("scenario: loop.robot_ticks must be in [1, 100]");
+  if (s.maxLead < 1 || s.maxLead > 10) return makeError("scenario: loop.max_lead must be in [1, 10]");
   return {};
 }
 
@@ -488,8 +496,8 @@ Status runSynchronous(Loop& L) {
     auto r = timedCommand(L, k, controllerSeconds);
     if (!r) return makeError(r.error());
     status = r->status;
-    // A stuck controller's last command is not executed; the one that reached the target is.
-    if (status == ControllerStatus::stuck) {
+    // A stuck or failed controller's last command is not executed; the one that reached the target is.
+    if (stopped(status)) {
       rep.message = r->message;
       break;
     }
@@ -642,8 +650,11 @@ Status runThreaded(Loop& L) {
   L.ctlScene->setObservations(sh.observations);
   if (Status st = L.prime(); !st) return st;
   const double period = L.set.period;
-  // The simulation may lead the robot by two commands' motion at most.
-  const double maxLead = 2 * L.set.maxSpeed * period, maxLeadRotation = 2 * L.set.maxRotation;
+  // The simulation may lead the robot by scenario.maxLead commands' motion at most, the command about
+  // to be computed included: before it, the robot must be within maxLead − 1 commands of the last one
+  // (a micrometre and a microradian of slack, for a robot that has just arrived).
+  const int waitLead = scenario.maxLead - 1;
+  const double maxLead = waitLead * L.set.maxSpeed * period + 1e-6, maxLeadRotation = waitLead * L.set.maxRotation + 1e-6;
   PhaseSamples phases;
   double controllerSeconds = 0;
   ControllerStatus status = ControllerStatus::progressing;
@@ -698,7 +709,7 @@ Status runThreaded(Loop& L) {
     auto r = timedCommand(L, k, controllerSeconds);
     if (!r) return makeError(r.error());
     status = r->status;
-    if (status == ControllerStatus::stuck) {  // as in the synchronous loop: not executed
+    if (stopped(status)) {  // as in the synchronous loop: not executed
       rep.message = r->message;
       break;
     }

@@ -24,6 +24,7 @@ const char* toString(ControllerStatus s) {
     case ControllerStatus::progressing: return "progressing";
     case ControllerStatus::reached: return "reached";
     case ControllerStatus::stuck: return "stuck";
+    case ControllerStatus::failed: return "failed";
   }
   return "?";
 }
@@ -301,7 +302,7 @@ Result<CommandReport> InverseController::command() {
   const auto t0 = Clock::now();
   if (!primed_) {
     if (Status st = forwardStep(scene_->robotPose(), rep.times); !st) {
-      status_ = ControllerStatus::stuck;
+      status_ = ControllerStatus::failed;
       message_ = "simulation step failed: " + st.error();
       rep.status = status_;
       rep.message = message_;
@@ -325,7 +326,7 @@ Result<CommandReport> InverseController::command() {
   const auto tj = Clock::now();
   auto j = settings_.space == JacobianSpace::constraint ? constraintSpaceJacobian() : motionSpaceJacobian();
   if (!j) {  // a failed solve or a non-finite J: stop rather than command anything
-    status_ = ControllerStatus::stuck;
+    status_ = ControllerStatus::failed;
     message_ = j.error();
     rep.status = status_;
     rep.message = message_;
@@ -343,7 +344,7 @@ Result<CommandReport> InverseController::command() {
   // Line 14, then lines 15–18 (with the next linearisation, see the header).
   rep.command = solveCommand(*j, e);
   if (!rep.command.allFinite()) {  // never reached with a finite J and e; checked before anything moves
-    status_ = ControllerStatus::stuck;
+    status_ = ControllerStatus::failed;
     message_ = "the command is not finite: nothing was sent";
     rep.command.setZero();
     rep.status = status_;
@@ -355,7 +356,7 @@ Result<CommandReport> InverseController::command() {
   next.position += rep.command.head<3>();
   next.orientation = (expMap(rep.command.tail<3>()) * next.orientation).normalized();
   if (Status st = forwardStep(next, rep.times); !st) {
-    status_ = ControllerStatus::stuck;
+    status_ = ControllerStatus::failed;
     message_ = "simulation step failed (rolled back, the robot stays): " + st.error();
     rep.command.setZero();  // not applied
     rep.status = status_;

@@ -175,8 +175,8 @@ void GuidanceSession::onCommand(int k, const engine::CommandReport& r, const eng
     recording_->add(std::move(c));
   }
   // Nothing goes to the robot once the operator paused or stopped, or while tracking is stale, and
-  // nothing from a controller that is stuck (its command is recorded, not executed).
-  if (cancel_ || pause_ || r.status == engine::ControllerStatus::stuck) return;
+  // nothing from a controller that is stuck or failed (its command is recorded, not executed).
+  if (cancel_ || pause_ || engine::stopped(r.status)) return;
   if (options_.trackingFresh && !options_.trackingFresh()) {
     hold("tracking data stale");
     return;
@@ -304,7 +304,7 @@ engine::Result<engine::ClosedLoopReport> GuidanceSession::runWithExternalPlant()
     auto r = controller->command();
     if (!r) return engine::makeError("controller, command " + std::to_string(k) + ": " + r.error());
     status = r->status;
-    if (status == engine::ControllerStatus::stuck) {
+    if (engine::stopped(status)) {
       rep.message = r->message;
       break;
     }

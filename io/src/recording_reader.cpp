@@ -17,7 +17,7 @@ namespace {
 
 std::optional<engine::ControllerStatus> parseStatus(const std::string& s) {
   for (auto st : {engine::ControllerStatus::progressing, engine::ControllerStatus::reached,
-                  engine::ControllerStatus::stuck}) {
+                  engine::ControllerStatus::stuck, engine::ControllerStatus::failed}) {
     if (s == engine::toString(st)) return st;
   }
   return std::nullopt;

@@ -166,6 +166,7 @@ std::string toScenarioJson(const engine::Scenario& s) {
   j["max_commands"] = s.maxCommands;
   j["loop"]["mode"] = engine::toString(s.loop);
   j["loop"]["robot_ticks"] = s.robotTicks;
+  j["loop"]["max_lead"] = s.maxLead;
   // A name that is not valid UTF-8 gets U+FFFD for its bad bytes rather than an exception.
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }

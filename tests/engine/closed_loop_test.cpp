@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <thread>
 
 namespace ne = needlesteer::engine;
@@ -140,17 +141,39 @@ TEST(ClosedLoop, StickyNeedleEndsStuckWithoutNaN) {
 // Fig. 6: the simulation thread produces commands while the robot thread interpolates the plant's
 // robot towards the latest one. The paper's published figures for this loop: mean ≤ 0.75 mm,
 // max ≤ 1.2 mm; the robot never exceeds the 25 mm/s of the scenario, measured on the wall clock.
-// The plant is held at its markers here (with the matching J): on the free foam the threaded loop's
-// timing decides too much. Measured on this machine, 2 of 17 free-foam runs did not reach (one stuck
-// at 746 commands, one plant divergence at 46 mm); docs/validation.md, "Known deviations".
+// On the paper's plant (its foam free but for the corners). The simulation never leads the robot by
+// more than loop.max_lead (1) commands: at each command, the robot's last pose (from the plant hook,
+// on the robot thread) is within one command's motion of the new command. With a lead of up to three
+// commands (before loop.max_lead) the registration lagged the foam that the needle drags, and 2 of 28
+// runs here ended stuck.
 TEST(ClosedLoop, ThreadedLoopFollowsWithinThePapersFiguresAndTheVelocityLimit) {
   ne::Scenario s = coarseScenario();
   ASSERT_TRUE(ne::applyOverride(s, "loop.mode", "threaded").ok());
-  ASSERT_TRUE(ne::applyOverride(s, "plant.markers.hold", "true").ok());
-  ASSERT_TRUE(ne::applyOverride(s, "controller.jacobian_markers", "held").ok());
-  auto r = ne::runClosedLoop(s);
+  ASSERT_EQ(s.maxLead, 1);
+  std::mutex m;
+  ne::Pose robot = ne::sceneDescription(s.plant).needleBase;  // until the robot thread's first tick
+  double lead = 0, leadRotation = 0;
+  int commands = 0;
+  ne::ClosedLoopHooks hooks;
+  hooks.plant = [&](const ne::ClosedLoopSample&, const ne::Scene& plant, const ne::Trajectory&) {
+    std::lock_guard<std::mutex> lock(m);
+    robot = plant.robotPose();
+  };
+  hooks.command = [&](int, const ne::CommandReport&, const ne::Pose& commanded) {
+    std::lock_guard<std::mutex> lock(m);
+    lead = std::max(lead, (commanded.position - robot.position).norm());
+    leadRotation = std::max(leadRotation, commanded.orientation.angularDistance(robot.orientation));
+    ++commands;
+  };
+  auto r = ne::runClosedLoop(s, ne::JacobianSpace::constraint, hooks);
   ASSERT_TRUE(r.ok()) << r.error();
   print("threaded", *r);
+  const ne::InverseControllerSettings set;
+  std::printf("largest lead of a command over the robot: %.4f mm, %.2e rad (one command: %.4f mm)\n", lead * 1e3,
+              leadRotation, s.maxSpeed * set.period * 1e3);
+  EXPECT_GT(commands, 100);
+  EXPECT_LE(lead, s.maxSpeed * set.period + 1.01e-6);
+  EXPECT_LE(leadRotation, set.maxRotation + 1.01e-6);
   EXPECT_EQ(r->loop, ne::LoopMode::threaded);
   EXPECT_TRUE(r->finite);
   EXPECT_EQ(r->status, "reached") << r->message;
@@ -200,6 +223,11 @@ TEST(Scenario, LoopModeKeys) {
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().find("'loop.mode'"), std::string::npos) << bad.error();
   EXPECT_FALSE(ne::applyOverride(s, "loop.robot_ticks", "0").ok());
+  EXPECT_EQ(s.maxLead, 1);
+  ASSERT_TRUE(ne::applyOverride(s, "loop.max_lead", "3").ok());
+  EXPECT_EQ(s.maxLead, 3);
+  EXPECT_FALSE(ne::applyOverride(s, "loop.max_lead", "0").ok());
+  EXPECT_FALSE(ne::applyOverride(s, "loop.max_lead", "11").ok());
 }
 
 // d_n = 20 mm (the paper's sweep, 5 to 40 mm: average error 0.79 to 3.4 mm). Regression: a coupling

@@ -305,7 +305,7 @@ TEST(InverseController, AFailedStepLeavesTheRobotWhereItWasAndReportsNoCommand) 
   scene->setNeedleLoads(Eigen::VectorXd::Constant(6 * scene->needle().nodeCount(), std::nan("")));
   auto r = ctl->command();
   ASSERT_TRUE(r.ok()) << r.error();
-  EXPECT_EQ(r->status, ne::ControllerStatus::stuck);
+  EXPECT_EQ(r->status, ne::ControllerStatus::failed);  // not stuck: no local minimum, a numerical failure
   EXPECT_NE(r->message.find("rolled back"), std::string::npos) << r->message;
   EXPECT_EQ(r->command, ne::Vec6::Zero());
   expectSameState(scene->saveState(), before, "after the failed step");

@@ -99,7 +99,7 @@ TEST(Recording, EverySampleKindRoundTrips) {
   bare.time = 0.019;
   bare.error.reset();
   bare.jacobian.reset();
-  bare.status = engine::ControllerStatus::reached;
+  bare.status = engine::ControllerStatus::failed;
   SimulationStateSample sim;
   sim.time = 0.0185;
   sim.command = 3;
@@ -170,7 +170,7 @@ TEST(Recording, EverySampleKindRoundTrips) {
   EXPECT_EQ(s0.tipError, state.tipError);
   EXPECT_EQ(s0.depth, state.depth);
   EXPECT_FALSE(all->controllerStates[1].error || all->controllerStates[1].jacobian);
-  EXPECT_EQ(all->controllerStates[1].status, engine::ControllerStatus::reached);
+  EXPECT_EQ(all->controllerStates[1].status, engine::ControllerStatus::failed);
   ASSERT_EQ(all->simulationStates.size(), 1u);
   EXPECT_EQ(all->simulationStates[0].needleNodes, sim.needleNodes);
   EXPECT_EQ(all->simulationStates[0].tissueDisplacements, sim.tissueDisplacements);

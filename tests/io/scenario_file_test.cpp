@@ -257,6 +257,7 @@ void expectSameScenario(const engine::Scenario& a, const engine::Scenario& b) {
   expectSameModel(a.controller, b.controller, "controller");
   EXPECT_EQ(a.loop, b.loop);
   EXPECT_EQ(a.robotTicks, b.robotTicks);
+  EXPECT_EQ(a.maxLead, b.maxLead);
 }
 
 engine::Scenario roundTrip(const engine::Scenario& s) {
@@ -310,6 +311,7 @@ TEST(ScenarioFile, EveryChangedFieldIsWrittenAndReadBackExactly) {
   s.jacobianMarkers = engine::JacobianMarkers::forces;
   s.loop = engine::LoopMode::threaded;
   s.robotTicks = 7;
+  s.maxLead = 3;
   auto change = [](engine::ModelParameters& m, double k) {
     m.tissueE = 1300.0 * k / 3;
     m.tissueNu = 0.4 + k / 1000;

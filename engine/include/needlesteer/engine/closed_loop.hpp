@@ -13,7 +13,7 @@
 //  - threaded: a simulation thread produces commands from the latest observations while a robot
 //    thread, ticking `robotTicks` times per command period in real time, interpolates the plant's
 //    robot pose towards the latest command under the velocity limit, steps the plant and publishes its
-//    markers. The simulation thread is paced at the command period and never runs more than two
+//    markers. The simulation thread is paced at the command period and never runs more than `maxLead`
 //    commands ahead of the robot (the robot's pose is read back, as from its encoders).
 // Ground truth is measured in the plant only: the distance from the plant's needle tip to the desired
 // trajectory embedded in the plant's mesh (the same physical curve, deformed with the plant), and at
@@ -72,6 +72,15 @@ struct Scenario {
   ModelParameters plant, controller;
   LoopMode loop = LoopMode::synchronous;  // loop.mode: synchronous | threaded
   int robotTicks = 2;            // loop.robot_ticks: robot (and plant) ticks per command period (threaded)
+  // loop.max_lead (threaded): the simulation never runs more than this many commands' motion ahead of
+  // the robot's pose (read back as from its encoders): before a command it waits until the robot is
+  // within max_lead − 1 commands' motion of the last one. 1 (default): one command in flight, so the
+  // markers the controller registers with were taken at the pose it last commanded. Each command of
+  // lead delays the registration by one more command, against a foam the needle drags sideways at the
+  // velocity limit: on the paper's scenario 10 threaded runs each took 830–861 commands to reach with
+  // a mean error of 0.057–0.089 mm at 1, 1004–1225 commands and 0.071–0.341 mm at 2, and at up to 3
+  // (the loop before max_lead) 2 of 28 runs ended stuck (docs/validation.md).
+  int maxLead = 1;
 };
 
 // The built-in scenario `paper` (§VI-A): the paper's foam and needle (paper_scene.hpp), ν = 0.45,
@@ -90,7 +99,7 @@ std::vector<Vec3> paperTrajectory(double depth = 0.080, double lateralOffset = 0
 // markers.hold) apply to both simulations, or to one with the prefix "plant." or "controller.";
 // scenario keys: name, trajectory.points "x,y,z;x,y,z;...", trajectory.paper "depth,offset", obstacle
 // "x,y,z,r" or "none", max_commands, controller.eta, controller.max_speed, controller.jacobian_markers
-// (held|forces), loop.mode (synchronous|threaded), loop.robot_ticks.
+// (held|forces), loop.mode (synchronous|threaded), loop.robot_ticks, loop.max_lead.
 // An unknown key or a bad value is an error naming it.
 Status applyOverride(Scenario& scenario, const std::string& key, const std::string& value);
 Status applyOverride(ModelParameters& model, const std::string& key, const std::string& value);
@@ -129,7 +138,7 @@ struct ClosedLoopReport {
   int plantFailures = 0;         // plant steps that failed (rolled back, retried at the next command)
   double commandsPerSecond = 0;  // controller's wall clock only, its first step (setup) excluded
   double setupSeconds = 0;       // the controller's first step: factorisations and cached columns [s]
-  std::string status;            // progressing (max_commands hit), reached, stuck, plant_failed, cancelled
+  std::string status;            // progressing (max_commands hit), reached, stuck, failed, plant_failed, cancelled
   std::string message;
   JacobianSpace space = JacobianSpace::constraint;
   double fm = 0, cd = 0, cc = 0, sc = 0, total = 0;  // medians per command [ms]

@@ -58,7 +58,12 @@
 
 namespace needlesteer::engine {
 
-enum class ControllerStatus { progressing, reached, stuck };
+// reached: the target's end, within reachTolerance; stuck: a local minimum (no progress, the paper's
+// μ_n > 0.6 case); failed: the controller's own simulation failed (a step rolled back, a solve that did
+// not finish, a non-finite J or command). Neither stuck nor failed commands anything more.
+enum class ControllerStatus { progressing, reached, stuck, failed };
+// The controller has stopped without reaching: stuck or failed (its last command is not executed).
+inline bool stopped(ControllerStatus s) { return s == ControllerStatus::stuck || s == ControllerStatus::failed; }
 enum class JacobianSpace { constraint, motion };
 enum class JacobianMarkers { held, forces };
 
@@ -113,7 +118,7 @@ struct CommandReport {
   double trajectoryDistance = 0;      // distance from n to the deformed trajectory after it [m]
   double depth = 0;                   // arc length of n's projection on the trajectory [m]
   CommandTimes times;
-  std::string message;                // why it is stuck
+  std::string message;                // why it is stuck or failed
 };
 
 class InverseController {
@@ -121,7 +126,7 @@ class InverseController {
   // The scene must outlive the controller; the controller drives its robot pose.
   static Result<InverseController> create(Scene& scene, Trajectory trajectory, InverseControllerSettings settings = {});
 
-  // One command (see the header comment). Once reached or stuck, returns that status and moves nothing.
+  // One command (see the header comment). Once reached, stuck or failed, returns that status and moves nothing.
   // A command whose step fails leaves the robot pose where it was and reports a zero command.
   Result<CommandReport> command();
 

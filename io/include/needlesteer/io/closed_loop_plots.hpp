@@ -31,7 +31,7 @@ Figure pathsFigure(const PathsPlotData& data);
 struct SweepPoint {
   double value = 0.0;  // the parameter's value as given (SI)
   double meanError = 0.0, maxError = 0.0;  // m
-  std::string status;  // reached, stuck, progressing, plant_failed
+  std::string status;  // reached, stuck, failed, progressing, plant_failed
 };
 // Mean and max tip error per value of the controller parameter `param` (a scenario key); stuck runs
 // are marked. Lengths (d_n, markers.noise) are shown in mm.
