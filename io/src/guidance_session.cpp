@@ -221,6 +221,7 @@ void GuidanceSession::followWithRobot(int command, const engine::Pose& commanded
   const double apart = (at->position - commanded.position).norm();
   const double turned = at->orientation.angularDistance(commanded.orientation);
   if (!following_) {
+    lastTarget_.reset();
     if (apart > options_.startTolerance || turned > options_.startAngleTolerance) {
       char buf[200];
       std::snprintf(buf, sizeof buf, "the robot is %.2f mm and %.2f° from the insertion's pose: not following "
@@ -246,7 +247,41 @@ void GuidanceSession::followWithRobot(int command, const engine::Pose& commanded
     refuse("the robot link refused a target: " + st.error());
     return;
   }
+  lastTarget_ = commanded;
   if (recording_) recording_->add(RobotCommandSample{recording_->now(), command, commanded, delta});
+}
+
+bool GuidanceSession::awaitRobot(Clock::duration period) {
+  if (!options_.robot || !following_ || !lastTarget_) return true;
+  RobotLink& robot = *options_.robot;
+  const auto t0 = Clock::now();
+  auto resend = t0 + period;
+  double apart = 0, turned = 0;
+  for (;;) {
+    // A pause or a robot that left the insertion is for the loop and followWithRobot to handle.
+    if (cancel_ || pause_ || robot.state() != RobotState::inserting) return true;
+    if (const std::optional<engine::Pose> at = robot.lastPose()) {
+      apart = (at->position - lastTarget_->position).norm();
+      turned = at->orientation.angularDistance(lastTarget_->orientation);
+      if (apart <= options_.followTolerance && turned <= options_.followAngleTolerance) return true;
+    }
+    const auto now = Clock::now();
+    if (now - t0 > std::chrono::duration<double>(options_.followTimeout)) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "the robot did not reach its last target within %.1f s (%.2f mm, %.2f° away)",
+                    options_.followTimeout, apart * 1e3, turned * 180 / std::numbers::pi);
+      refuse(buf);
+      return false;
+    }
+    if (now >= resend) {  // the same target again: a link that clamped it moves its setpoint on
+      if (engine::Status st = robot.sendTarget(*lastTarget_); !st) {
+        refuse("the robot link refused a target: " + st.error());
+        return false;
+      }
+      resend += period;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
 }
 
 // The controller alone, paced at its period, its observations from the real foam's markers (Fig. 6
@@ -294,6 +329,10 @@ engine::Result<engine::ClosedLoopReport> GuidanceSession::runWithExternalPlant()
     if (cancel_) break;
     std::this_thread::sleep_until(next);
     next += period;
+    // One command in flight: the markers read next were taken with the robot at its last target.
+    if (!awaitRobot(period)) break;
+    // After a wait past this command's slot, the next one comes a period later, not in a burst.
+    if (const auto now = Clock::now(); next < now) next = now + period;
     seen = options_.externalMarkers();
     if (!seen || seen->size() != markers) {
       hold("tracking data stale");
@@ -327,6 +366,10 @@ engine::Result<engine::ClosedLoopReport> GuidanceSession::runWithExternalPlant()
     }
     rep.finalDepth = s.depth;
     onPlant(s, *scene, view);  // the registered model stands for the plant in the views
+    if (status == engine::ControllerStatus::reached) {  // its command was executed: the run ends here
+      rep.message = r->message;
+      break;
+    }
   }
   rep.commands = static_cast<int>(rep.samples.size());
   rep.meanError /= std::max(inserted, 1);

@@ -35,6 +35,23 @@ engine::Scenario shortScenario(int commands) {
   return s;
 }
 
+// The whole recording at `path` (fatal failure when it cannot be read).
+void readRecording(const std::string& path, RecordingSamples& out) {
+  auto reader = RecordingReader::open(path);
+  ASSERT_TRUE(reader) << reader.error();
+  auto all = reader->samples();
+  ASSERT_TRUE(all) << all.error();
+  out = std::move(*all);
+}
+
+// The real robot's poses the session read back, one per command it checked (source "robot").
+std::vector<engine::Pose> robotPoses(const RecordingSamples& all) {
+  std::vector<engine::Pose> seen;
+  for (const auto& p : all.poses)
+    if (p.source == "robot") seen.push_back(p.pose);
+  return seen;
+}
+
 // The simulated robot, starting where the plant's needle base is (the robot frame is the plant's).
 engine::Result<std::unique_ptr<SimulatedRobotLink>> robotAtTheNeedleBase(const engine::Scenario& scenario) {
   RobotSimOptions sim;
@@ -342,6 +359,7 @@ void realFoamThroughTheNetwork(const Eigen::Isometry3d& trackerFromRobot) {
   std::printf("real-foam loop: %s after %d commands, plant tip to %.1f mm, off the curve by %.3f mm at most "
               "(%s)\n", r->value().status.c_str(), r->value().commands, deepest, worst, (*s)->reason().c_str());
   EXPECT_EQ(r->value().status, "reached") << (*s)->reason();
+  EXPECT_LT(r->value().commands, o.scenario.maxCommands);  // it ends when it reaches
   EXPECT_GT(deepest, 75.0);
   EXPECT_LT(worst, 1.2);  // the paper's maximum tip error
   EXPECT_EQ((*robot)->robot().plantFailures(), 0u);
@@ -445,13 +463,10 @@ TEST(GuidanceSession, TheRecordingHoldsTheRealRobotsPoses) {
   ASSERT_TRUE((*s)->result()->ok());
   EXPECT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 40; }, 2000ms));
   const auto targets = (*robot)->robot().receivedTargets();
-  auto reader = RecordingReader::open(o.recordingPath);
-  ASSERT_TRUE(reader) << reader.error();
-  auto all = reader->samples();
-  ASSERT_TRUE(all) << all.error();
-  std::vector<engine::Pose> seen;
-  for (const auto& p : all->poses)
-    if (p.source == "robot") seen.push_back(p.pose);
+  RecordingSamples recorded;
+  ASSERT_NO_FATAL_FAILURE(readRecording(o.recordingPath, recorded));
+  const RecordingSamples* all = &recorded;
+  const std::vector<engine::Pose> seen = robotPoses(recorded);
   ASSERT_EQ(seen.size(), 40u);
   ASSERT_EQ(targets.size(), seen.size());
   for (std::size_t i = 0; i < seen.size(); ++i)
@@ -489,6 +504,58 @@ TEST(GuidanceSession, ARobotThatDoesNotTurnStopsTheSession) {
   const std::string why = (*s)->reason();
   EXPECT_EQ(why.rfind("the robot is turned ", 0), 0u) << why;
   EXPECT_LT((*s)->result()->value().commands, 600);
+}
+
+}  // namespace
+}  // namespace needlesteer::io
+
+namespace needlesteer::io {
+namespace {
+
+// The real foam with a robot half as fast as the controller's velocity limit. The controller waits
+// for the robot before each command (GuidanceOptions::followTolerance), so the robot is paced, not
+// left behind: at every command after the first, the robot's pose the session read back (the
+// recording's "robot" poses) is within the tolerance of the previous target. Without the wait the
+// lag grows by 12.5 mm/s until the 5 mm lag check stops the session. The foam here is one whose
+// markers stay at rest (the tracker's view of a foam held at its markers).
+TEST(GuidanceSession, ARealFoamSessionWaitsForASlowRobot) {
+  GuidanceOptions o;
+  o.scenario = shortScenario(200);
+  o.scenario.jacobianMarkers = engine::JacobianMarkers::held;
+  o.recordingPath = tempFile("slow-robot.nsrec").string();
+  const std::vector<engine::Vec3> rest = restMarkers(o.scenario.controller);
+  o.externalMarkers = [rest] { return std::optional<std::vector<engine::Vec3>>(rest); };
+  RobotSimOptions sim;
+  sim.home = engine::sceneDescription(o.scenario.plant).needleBase;
+  sim.maxSpeed = 0.5 * o.scenario.maxSpeed;
+  auto robot = SimulatedRobotLink::create(sim);
+  ASSERT_TRUE(robot) << robot.error();
+  RobotLink& link = **robot;
+  ASSERT_TRUE(test::bringToInserting(link));
+  o.robot = &link;
+  auto s = GuidanceSession::start(o);
+  ASSERT_TRUE(s) << s.error();
+  ASSERT_TRUE((*s)->wait(60s));
+  const auto& r = (*s)->result();
+  ASSERT_TRUE(r && r->ok()) << (r ? r->error() : "no result");
+  EXPECT_EQ(r->value().status, "progressing") << (*s)->reason();  // max_commands: neither stopped nor cancelled
+  EXPECT_EQ(r->value().commands, 200);
+  RecordingSamples recorded;
+  ASSERT_NO_FATAL_FAILURE(readRecording(o.recordingPath, recorded));
+  const RecordingSamples* all = &recorded;
+  const std::vector<engine::Pose> seen = robotPoses(recorded);
+  ASSERT_EQ(seen.size(), 200u);
+  ASSERT_EQ(all->commands.size(), 200u);  // re-sent targets are not recorded again
+  double worst = 0, moved = 0;
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    ASSERT_TRUE(all->commands[i - 1].target);
+    worst = std::max(worst, (seen[i].position - all->commands[i - 1].target->position).norm());
+  }
+  moved = (seen.back().position - seen.front().position).norm();
+  std::printf("slow robot: %d commands, the robot %.2f mm from its last target at most, %.1f mm travelled\n",
+              r->value().commands, worst * 1e3, moved * 1e3);
+  EXPECT_LE(worst, o.followTolerance + 1e-6);  // + the wire's float32 millimetres
+  EXPECT_GT(moved, 0.020);  // it really moved: 200 commands of up to 0.27 mm
 }
 
 }  // namespace

@@ -47,6 +47,15 @@ struct GuidanceOptions {
   double startAngleTolerance = 0.0175;   // ... and angle [rad] (1°), or the session stops
   double maxLag = 0.005;                 // the robot more than this behind the command: stop [m] ...
   double maxLagAngle = 0.05;             // ... or turned more than this from it [rad] (2.9°)
+  // The real foam (externalMarkers): before each command the controller waits until the robot's
+  // read-back pose is within these of the last target it was sent (re-sending that target every
+  // period meanwhile, for a link that clamped it), so that the markers it registers with were taken
+  // at about the pose it last commanded: one command in flight, as engine::Scenario::maxLead = 1 in the
+  // simulated loop. A slower robot paces the controller instead of falling behind it. A robot that
+  // does not arrive within followTimeout stops the session.
+  double followTolerance = 0.15e-3;      // [m]: robots' usual repeatability; one command is 0.27 mm
+  double followAngleTolerance = 0.002;   // [rad] (0.11°): one command's largest rotation
+  double followTimeout = 1.0;            // [s]
   // Polled before each command: false pauses the session (stale tracking data).
   std::function<bool()> trackingFresh;
   // The real foam: when set (a robot is required), no plant is simulated. Each command, the controller
@@ -137,6 +146,10 @@ class GuidanceSession {
   // The simulation thread's (hooks.command; in the threaded loop the plant has its own thread):
   bool robotWasMoving_ = false;
   bool following_ = false;            // the robot was checked at the commanded pose and follows since
+  std::optional<engine::Pose> lastTarget_;  // the last target the link accepted (robot frame)
+  // The real foam: waits until the robot is at lastTarget_ (GuidanceOptions::followTolerance); false
+  // when it stopped the session.
+  bool awaitRobot(std::chrono::steady_clock::duration period);
   // Pauses begun (hold()); after one, the robot is checked at the commanded pose again before it
   // gets a target: it may have been stopped, restarted, moved or turned meanwhile.
   std::atomic<int> pauses_{0};
