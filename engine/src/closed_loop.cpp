@@ -153,6 +153,13 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     m.stepLength = *v;
     return {};
   }
+  if (key == "solver.max_step_move") {
+    auto v = parseNumber(key, value);
+    if (!v) return makeError(v.error());
+    if (!(*v >= 0)) return badValue(key, value, "must be >= 0 (m; 0: off)");
+    m.maxStepMove = *v;
+    return {};
+  }
   if (key == "tissue.E") target = &m.tissueE;
   else if (key == "tissue.nu") target = &m.tissueNu;
   else if (key == "mu_n") target = &m.muN;
@@ -288,6 +295,7 @@ SceneDescription sceneDescription(const ModelParameters& m) {
   d.insertion.spacing = m.dN;
   d.tissueSolver = m.solver;
   d.stepLength = m.stepLength;
+  d.maxStepMove = m.maxStepMove;
   return d;
 }
 

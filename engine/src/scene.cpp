@@ -26,6 +26,7 @@ Result<Scene> Scene::create(SceneDescription d) {
   if (!std::isfinite(d.tissueRegularisation) || d.tissueRegularisation < 0)
     return makeError("tissue_regularisation (k_v) must be >= 0");
   if (!(d.stepLength > 0 && d.stepLength <= 1)) return makeError("step_length must be in (0, 1]");
+  if (!std::isfinite(d.maxStepMove) || d.maxStepMove < 0) return makeError("max_step_move must be >= 0");
 
   Scene s;
   s.tissue_ = std::make_unique<TissueSystem>(std::move(*tissue));
@@ -38,6 +39,7 @@ Result<Scene> Scene::create(SceneDescription d) {
   s.statePose_ = d.needleBase;
   s.bindDistance_ = d.observationBindDistance;
   s.stepLength_ = d.stepLength;
+  s.maxStepMove_ = d.maxStepMove;
   s.tissue_->setMode(d.tissueSolver);
   Eigen::AlignedBox3d box;
   for (const Vec3& p : d.mesh.nodes) box.extend(p);
@@ -105,20 +107,33 @@ Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
   Eigen::VectorXd& needleDx = needleDx_;
   Eigen::VectorXd& tissueDx = tissueDx_;
   correctedIncrements(lambda, needleDx, tissueDx);
-  // A step that moves anything by more than a tenth of the scene's size is a blow-up, not a motion.
+  // A step that moves anything by more than a tenth of the scene's size (the whole scene when steps
+  // are cut to maxStepMove) is a blow-up, not a motion.
   if (!needleDx.allFinite() || !tissueDx.allFinite()) return makeError("the corrective motion is not finite");
-  const double moveLimit = 0.1 * sceneSize_;
-  for (int n = 0; n < needle().nodeCount(); ++n)
-    if (needleDx.segment<3>(6 * n).norm() > moveLimit)
-      return makeError("the needle node " + std::to_string(n) + " would move " +
-                       std::to_string(needleDx.segment<3>(6 * n).norm() * 1e3) + " mm in one step (divergence)");
-  for (int n = 0; n < tissue_->nodeCount(); ++n)
-    if (tissueDx.segment<3>(3 * n).norm() > moveLimit)
-      return makeError("the tissue node " + std::to_string(n) + " would move " +
-                       std::to_string(tissueDx.segment<3>(3 * n).norm() * 1e3) + " mm in one step (divergence)");
-  // The damped Newton step (SceneDescription::stepLength); the increments stay whole.
-  needle_->model().applyIncrement(needleDx, stepLength_);
-  tissue_->applyIncrement(tissueDx, stepLength_);
+  const double moveLimit = (maxStepMove_ > 0 ? 1.0 : 0.1) * sceneSize_;
+  double largest = 0;
+  for (int n = 0; n < needle().nodeCount(); ++n) {
+    const double m = needleDx.segment<3>(6 * n).norm();
+    if (m > moveLimit)
+      return makeError("the needle node " + std::to_string(n) + " would move " + std::to_string(m * 1e3) +
+                       " mm in one step (divergence)");
+    largest = std::max(largest, m);
+  }
+  for (int n = 0; n < tissue_->nodeCount(); ++n) {
+    const double m = tissueDx.segment<3>(3 * n).norm();
+    if (m > moveLimit)
+      return makeError("the tissue node " + std::to_string(n) + " would move " + std::to_string(m * 1e3) +
+                       " mm in one step (divergence)");
+    largest = std::max(largest, m);
+  }
+  // The damped Newton step (SceneDescription::stepLength), shortened to maxStepMove; the increments
+  // stay whole.
+  double alpha = stepLength_;
+  if (maxStepMove_ > 0 && alpha * largest > maxStepMove_) alpha = maxStepMove_ / largest;
+  needle_->model().applyIncrement(needleDx, alpha);
+  tissue_->applyIncrement(tissueDx, alpha);
+  appliedFraction_ = alpha;
+  largestMove_ = largest;
   return {};
 }
 
@@ -172,6 +187,8 @@ Result<StepReport> Scene::attemptStep() {
   insertion_->update(lambda_, tissue_->positions(), needle_->model());
   report.times.correctiveMotion = msSince(t0);
 
+  report.stepFraction = appliedFraction_;
+  report.largestMove = largestMove_;
   report.constraintRows = rows_.rows();
   report.punctured = insertion_->punctured();
   report.couplingPoints = static_cast<int>(insertion_->couplingPoints().size());

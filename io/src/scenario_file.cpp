@@ -68,7 +68,7 @@ engine::Status checkKind(const json& v, const std::string& key, const std::strin
 
 // "model" holds the keys of one simulation only (applied to both); scenario keys there are mistakes.
 engine::Status checkModelKeys(const json& obj, const std::string& prefix, const std::string& name) {
-  static const char* keys[] = {"tissue.E", "tissue.nu", "tissue.cells", "solver.tissue", "solver.step_length", "mu_n", "d_n",
+  static const char* keys[] = {"tissue.E", "tissue.nu", "tissue.cells", "solver.tissue", "solver.step_length", "solver.max_step_move", "mu_n", "d_n",
                                "needle.E", "markers.noise", "markers.latency", "markers.seed", "markers.hold"};
   for (const auto& [k, v] : obj.items()) {
     const std::string key = prefix.empty() ? k : prefix + "." + k;
@@ -133,6 +133,7 @@ nlohmann::ordered_json modelJson(const engine::ModelParameters& m) {
   j["tissue"]["cells"] = {m.cells[0], m.cells[1], m.cells[2]};
   j["solver"]["tissue"] = solverName(m.solver);
   j["solver"]["step_length"] = m.stepLength;
+  j["solver"]["max_step_move"] = m.maxStepMove;
   j["mu_n"] = m.muN;
   j["d_n"] = m.dN;
   j["needle"]["E"] = m.needleE;
@@ -215,7 +216,10 @@ engine::Result<engine::Scenario> parseRecordedScenarioJson(const std::string& te
       json& m = j[side];
       if (!m.contains("solver") || !m["solver"].is_object()) m["solver"] = json::object();
       if (!m["solver"].contains("step_length")) m["solver"]["step_length"] = 1.0;
+      if (!m["solver"].contains("max_step_move")) m["solver"]["max_step_move"] = 0.0;  // before 2026-12-13: no cut
     }
+    // Before loop.max_lead (2026-12-13) the simulation could lead the robot by three commands.
+    if (j.contains("loop") && j["loop"].is_object() && !j["loop"].contains("max_lead")) j["loop"]["max_lead"] = 3;
     if (j.contains("controller") && j["controller"].is_object() && !j["controller"].contains("jacobian_markers"))
       j["controller"]["jacobian_markers"] = "held";
   }

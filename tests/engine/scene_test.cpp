@@ -252,6 +252,46 @@ TEST(SceneState, DampedStepsCloseTheGapToTheFullStepGeometrically) {
   EXPECT_NE(bad.error().find("step_length"), std::string::npos) << bad.error();
 }
 
+// The step cut (SceneDescription::maxStepMove c): on the same linear foam, the full step's
+// displacement u* moves its farthest node by M. A cut step covers c / M of u* while more than c is
+// left, then the rest: u_k = (k c / M) u* for k c < M, and u* after that (with c = M / 3.5: 1, 2, 3
+// steps, then 4).
+TEST(SceneState, CutStepsMoveNoNodeFartherThanTheCutAndReachTheSameEquilibrium) {
+  auto d = coarseScene();
+  d.tissueSolver = ne::TissueSolverMode::exact;
+  auto displacement = [&](double cut, int steps, double* fraction = nullptr) {
+    d.stepLength = 1.0;
+    d.maxStepMove = cut;
+    auto s = ne::Scene::create(d);
+    EXPECT_TRUE(s.ok()) << s.error();
+    const Eigen::Matrix3Xd rest = s->tissue().positions();
+    Eigen::VectorXd load = Eigen::VectorXd::Zero(s->tissue().dofCount());
+    for (int n = 0; n < s->tissue().nodeCount(); ++n) load[3 * n + 2] = -1e-8;
+    s->setTissueLoads(load);
+    for (int k = 0; k < steps; ++k) {
+      auto r = s->step();
+      EXPECT_TRUE(r.ok()) << r.error();
+      if (r && fraction) *fraction = r->stepFraction;
+    }
+    return Eigen::Matrix3Xd(s->tissue().positions() - rest);
+  };
+  const Eigen::Matrix3Xd full = displacement(0.0, 1);
+  const double farthest = full.colwise().norm().maxCoeff();
+  ASSERT_GT(farthest, 1e-9);
+  const double cut = farthest / 3.5;
+  for (int k : {1, 2, 3}) {
+    double fraction = 0;
+    const Eigen::Matrix3Xd u = displacement(cut, k, &fraction);
+    EXPECT_LT((u - (k / 3.5) * full).norm(), 1e-5 * full.norm()) << k << " steps";
+    EXPECT_LT(std::abs(fraction - 1.0 / (3.5 - (k - 1))), 1e-5) << k << " steps";  // c / (what is left)
+  }
+  EXPECT_LT((displacement(cut, 4) - full).norm(), 1e-5 * full.norm());
+  d.maxStepMove = -1e-3;
+  auto bad = ne::Scene::create(d);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().find("max_step_move"), std::string::npos) << bad.error();
+}
+
 TEST(SceneInput, BadParametersAreNamed) {
   auto d = coarseScene();
   d.insertion.axialResistance = 1.5;

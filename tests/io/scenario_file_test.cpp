@@ -238,6 +238,7 @@ void expectSameModel(const engine::ModelParameters& a, const engine::ModelParame
   EXPECT_EQ(a.markerSeed, b.markerSeed) << side;
   EXPECT_EQ(a.holdMarkers, b.holdMarkers) << side;
   EXPECT_EQ(a.stepLength, b.stepLength) << side;
+  EXPECT_EQ(a.maxStepMove, b.maxStepMove) << side;
 }
 
 void expectSameScenario(const engine::Scenario& a, const engine::Scenario& b) {
@@ -318,6 +319,7 @@ TEST(ScenarioFile, EveryChangedFieldIsWrittenAndReadBackExactly) {
     m.cells = {10 + static_cast<int>(k), 5, 2};
     m.solver = engine::TissueSolverMode::exact;
     m.stepLength = 0.5 + k / 20;
+    m.maxStepMove = 1e-3 / k;
     m.muN = 0.1 * k / 7;
     m.dN = 0.0123456789 * k;
     m.needleE = 1.9e11 + k;
@@ -348,18 +350,25 @@ TEST(ScenarioFile, RecordedScenarioWithoutTheNewerKeysGetsTheValuesOfItsTime) {
   engine::Scenario s = engine::paperScenario();
   s.plant.holdMarkers = true;
   auto j = nlohmann::json::parse(toScenarioJson(s));
-  for (const char* side : {"plant", "controller"}) j[side]["solver"].erase("step_length");
+  for (const char* side : {"plant", "controller"}) {
+    j[side]["solver"].erase("step_length");
+    j[side]["solver"].erase("max_step_move");
+  }
   j["controller"].erase("jacobian_markers");
+  j["loop"].erase("max_lead");
   const std::string old = j.dump();
   auto recorded = parseRecordedScenarioJson(old, "old recording");
   ASSERT_TRUE(recorded.ok()) << recorded.error();
   EXPECT_EQ(recorded->plant.stepLength, 1.0);
   EXPECT_EQ(recorded->controller.stepLength, 1.0);
   EXPECT_EQ(recorded->jacobianMarkers, engine::JacobianMarkers::held);
+  EXPECT_EQ(recorded->plant.maxStepMove, 0.0);  // no step cut then
+  EXPECT_EQ(recorded->maxLead, 3);              // the lead the threaded loop allowed then
   EXPECT_TRUE(recorded->plant.holdMarkers);
   auto plain = parseScenarioJson(old, "a scenario file");
   ASSERT_TRUE(plain.ok()) << plain.error();
   EXPECT_EQ(plain->controller.stepLength, 0.7);
+  EXPECT_EQ(plain->maxLead, engine::paperScenario().maxLead);
   EXPECT_EQ(plain->jacobianMarkers, engine::JacobianMarkers::forces);
   auto current = parseRecordedScenarioJson(toScenarioJson(engine::paperScenario()), "new recording");
   ASSERT_TRUE(current.ok()) << current.error();

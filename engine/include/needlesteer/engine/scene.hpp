@@ -37,6 +37,13 @@ struct SceneDescription {
   // overshoots by about 2× and the state falls into a step-to-step oscillation; 0.7 damps it.
   // Equilibria are unchanged: a converged state has a zero increment.
   double stepLength = 1.0;
+  // > 0 [m]: a step whose increment would move some node (needle or tissue) by more than this, after
+  // the step length, is shortened so that it moves that node by exactly this (a line search on the
+  // displacement). The quasi-static step of a free foam dragged far sideways can fall into a
+  // step-to-step oscillation of 10 mm and more near its fixed corners, which the fixed step length
+  // does not damp. Equilibria are unchanged. With it, only an increment longer than the scene itself
+  // is refused as a blow-up (else a tenth of it). 0: off.
+  double maxStepMove = 0.0;
   GaussSeidelSettings solver{};
   // exact is the reference and the default. warped is ~8x faster per step; on the paper's scene the
   // needle stays within 0.025 mm of exact but tissue points lag by up to 0.12 mm under 10 mm of
@@ -61,6 +68,8 @@ struct StepReport {
   int couplingPoints = 0;
   double contactForce = 0;
   bool exactFallback = false;  // the fast tissue step failed and this step was redone exactly
+  double stepFraction = 1.0;   // the fraction of the increment applied (the step length, or less: maxStepMove)
+  double largestMove = 0.0;    // the largest node move of the whole increment [m]
 };
 
 struct SceneState {
@@ -145,6 +154,8 @@ class Scene {
   ConstraintRows rows_;
   int baseRow_ = 0;
   double stepLength_ = 1.0;
+  double maxStepMove_ = 0.0;
+  double appliedFraction_ = 1.0, largestMove_ = 0.0;  // of the last corrective motion
   Eigen::VectorXd needleDx_, tissueDx_;  // the last step's whole increments
   int observationRow_ = 0;
   Eigen::VectorXd tissueLoad_, needleLoad_;
