@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The paper's validation (§VI-A) on this machine, as docs/validation.md reports it: the closed loop on
 # the built-in scenario `paper` with equal parameters, the sensitivity sweeps of the controller's
-# E (±20 %), μ_n and d_n, and the speed benchmark (three runs). Needs a release build
+# E (±20 %), μ_n and d_n, three runs of the threaded loop (Fig. 6) and the speed benchmark (three runs). Needs a release build
 # (scripts/build.sh release). Writes OUT/validation.txt (the tables as needlesteer-cli prints them)
 # and each run's CSV, JSON and PNG under OUT. Takes about two minutes on two cores.
 #   scripts/validate.sh [OUT]      (default: build/validation)
@@ -25,6 +25,9 @@ report="$out/validation.txt"
     "$cli" sweep --scenario paper --param "$1" --values "$2" --out "$out/sweep-$1"
     echo
   done
+  echo "## The threaded loop of Fig. 6 (insert --scenario paper --set loop.mode=threaded, three runs, real time)"
+  for run in 1 2 3; do "$cli" insert --scenario paper --set loop.mode=threaded --out "$out/threaded-$run" --json; done
+  echo
   echo "## Speed (bench --scenario paper, three runs)"
   for run in 1 2 3; do "$cli" bench --scenario paper --json; done
 } | tee "$report"

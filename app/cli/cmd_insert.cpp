@@ -29,6 +29,7 @@ nlohmann::json metrics(const engine::ClosedLoopReport& r, const engine::Scenario
           {"message", r.message},
           {"finite", r.finite},
           {"jacobian_space", engine::toString(r.space)},
+          {"loop", engine::toString(r.loop)},
           {"phase_ms", {{"fm", r.fm}, {"cd", r.cd}, {"cc", r.cc}, {"sc", r.sc}, {"total", r.total}}},
           {"plant", {{"tissue_E", s.plant.tissueE}, {"tissue_nu", s.plant.tissueNu}, {"mu_n", s.plant.muN},
                      {"d_n", s.plant.dN}, {"needle_E", s.plant.needleE}, {"markers_noise", s.plant.markerNoise}}},
@@ -62,6 +63,7 @@ Command insertCommand() {
   c.options = {{"scenario", true, false, "'paper' (built in) or a scenario file (docs/scenario-format.md)", "NAME|FILE"},
                {"plant", true, true, "set a plant parameter, e.g. tissue.E=1300", "KEY=VALUE"},
                {"controller", true, true, "set a controller parameter, e.g. tissue.E=1040", "KEY=VALUE"},
+               {"set", true, true, "set a scenario key, e.g. loop.mode=threaded, max_commands=500 (model keys apply to both)", "KEY=VALUE"},
                {"jacobian", true, false, "constraint (default) or motion", "SPACE"},
                {"out", true, false, "folder for report.json, timeseries.csv, error_depth.png and paths.png (created if needed)", "DIR"},
                {"json", false, false, "print one JSON object"}};
@@ -72,11 +74,12 @@ Command insertCommand() {
       std::cerr << "needlesteer-cli: insert: " << scenario.error() << '\n';
       return kExitFailure;
     }
-    for (const char* side : {"plant", "controller"}) {
+    for (const char* side : {"set", "plant", "controller"}) {
       for (const auto& kv : args.values(side)) {
         const auto eq = kv.find('=');
         if (eq == std::string::npos || eq == 0) return usageError("insert", "--" + std::string(side) + " needs KEY=VALUE, got '" + kv + "'");
-        const std::string key = std::string(side) + "." + kv.substr(0, eq);
+        const std::string prefix = std::string(side) == "set" ? "" : std::string(side) + ".";
+        const std::string key = prefix + kv.substr(0, eq);
         if (auto st = engine::applyOverride(*scenario, key, kv.substr(eq + 1)); !st) return usageError("insert", st.error());
       }
     }

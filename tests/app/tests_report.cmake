@@ -13,6 +13,13 @@ add_test(NAME cli.report.insert_files COMMAND ${CMAKE_COMMAND} -DDIR=${_report_d
   "-DTEXTS=report.json:\"mean_error_mm\": [0-9.e+-]+|timeseries.csv:^command,depth_mm,tip_error_mm,.*\n149,"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report_files.cmake)
 set_tests_properties(cli.report.insert_files PROPERTIES LABELS unit FIXTURES_REQUIRED cli_report_insert)
+# --set takes scenario keys (the threaded loop of Fig. 6, a shorter run); a bad one is named.
+add_test(NAME cli.report.insert_set
+  COMMAND ${_cli} insert --scenario paper --set loop.mode=threaded --set max_commands=60 --json)
+set_tests_properties(cli.report.insert_set PROPERTIES LABELS unit ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
+  PASS_REGULAR_EXPRESSION "\"commands\": 60,.*\"loop\": \"threaded\"")
+needlesteer_cli_exit_test(cli.report.insert_set_bad 2 "insert;--scenario;paper;--set;loop.max_lead=0;--json")
+set_tests_properties(cli.report.insert_set_bad PROPERTIES PASS_REGULAR_EXPRESSION "loop.max_lead")
 add_test(NAME cli.report.sweep
   COMMAND ${_cli} sweep --param tissue.E --values 1040,1560 --max-commands 40 --out ${_report_dir}/sweep --json)
 set_tests_properties(cli.report.sweep PROPERTIES LABELS unit FIXTURES_SETUP cli_report_sweep
