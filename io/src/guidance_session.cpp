@@ -151,6 +151,37 @@ void GuidanceSession::event(const std::string& kind, const std::string& message)
   if (recording_) recording_->add(EventSample{recording_->now(), kind, message});
 }
 
+namespace {
+// A robot link's event as a recording event (kind, message); nothing for a pose (the session records
+// the robot's pose at each command) or a target that went out as requested (robot_commands has it).
+std::optional<EventSample> recordedRobotEvent(const RobotEvent& e, double t) {
+  char buf[160];
+  switch (e.kind) {
+    case RobotEventKind::stateChanged: {
+      std::string text = std::string(robotStateName(e.state)) + (e.text.empty() ? "" : ": " + e.text);
+      if (e.state == RobotState::fault && e.detectionLatency > 0 && std::isfinite(e.detectionLatency)) {
+        std::snprintf(buf, sizeof buf, " (detected %.1f ms after the last pose)", e.detectionLatency * 1e3);
+        text += buf;
+      }
+      return EventSample{t, "robot_state", text};
+    }
+    case RobotEventKind::status:
+      return EventSample{t, "robot_status", std::to_string(e.status.code) + " " + e.status.errorName +
+                                                (e.status.text.empty() ? "" : ": " + e.status.text)};
+    case RobotEventKind::acknowledged: return EventSample{t, "robot_ack", e.text};
+    case RobotEventKind::targetSent:
+      if (!e.clamped) return std::nullopt;
+      std::snprintf(buf, sizeof buf, "target clamped by the link's limits: sent %.3f mm short of the request",
+                    (e.requested.position - e.pose.position).norm() * 1e3);
+      return EventSample{t, "robot_clamp", buf};
+    case RobotEventKind::rejected: return EventSample{t, "robot_rejected", e.text};
+    case RobotEventKind::error: return EventSample{t, "robot_error", e.text};
+    case RobotEventKind::pose: return std::nullopt;
+  }
+  return std::nullopt;
+}
+}  // namespace
+
 void GuidanceSession::onCommand(int k, const engine::CommandReport& r, const engine::Pose& commanded) {
   const double now = seconds(started_, Clock::now());
   commandTimes_.push_back(now);
@@ -442,6 +473,14 @@ void GuidanceSession::onPlant(const engine::ClosedLoopSample& s, const engine::S
 }
 
 void GuidanceSession::run() {
+  // The link's events go into the incident record while the session runs (faults, STATUS, ACKs,
+  // clamped targets, rejected messages), beside the robot panel's log.
+  if (options_.robot && recording_) {
+    RecordingWriter* rec = recording_.get();
+    options_.robot->setEventTap([rec](const RobotEvent& e) {
+      if (auto s = recordedRobotEvent(e, rec->now())) rec->add(std::move(*s));
+    });
+  }
   engine::ClosedLoopHooks hooks;
   hooks.pause = &pause_;
   hooks.cancel = &cancel_;
@@ -465,7 +504,11 @@ void GuidanceSession::run() {
   // the operator started again where that session begins.
   if (options_.robot && robotMayMove(options_.robot->state())) {
     if (engine::Status st = options_.robot->request(RobotAction::stop); !st) event("robot", "STOP refused: " + st.error());
+    // The robot's answer to STOP goes into the record too (bounded: a robot that does not answer
+    // faults on the link's watchdog, and the panel shows it).
+    for (int i = 0; i < 100 && robotMayMove(options_.robot->state()); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  if (options_.robot) options_.robot->setEventTap({});
   {
     std::lock_guard lock(mutex_);
     if (reason_.empty() || status != "cancelled") reason_ = message;

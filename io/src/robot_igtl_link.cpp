@@ -99,9 +99,15 @@ void IgtlRobotLink::push(RobotEvent e) {
   pushLocked(std::move(e));
 }
 
+void IgtlRobotLink::setEventTap(std::function<void(const RobotEvent&)> tap) {
+  std::lock_guard lock(eventsMutex_);
+  tap_ = std::move(tap);
+}
+
 void IgtlRobotLink::pushLocked(RobotEvent e) {
   e.state = state_.load();
   if (e.time == 0) e.time = steadySeconds();
+  if (tap_) tap_(e);
   if (events_.size() >= kMaxEvents) {
     // Nobody polls: the oldest go first, but never a state change (a fault must reach the GUI).
     const auto victim = std::find_if(events_.begin(), events_.end(),

@@ -170,10 +170,12 @@ TEST(GuidanceSession, EmergencyStopStopsTheRobotAndTheSession) {
   EXPECT_EQ((*s)->reason(), "emergency stop");
 }
 
-// A robot that faults (its link lost) stops the session.
+// A robot that faults (its link lost) stops the session. The fault, with its reason, is in the
+// recording's events: the link's events are recorded while the session runs.
 TEST(GuidanceSession, ARobotFaultStopsTheSession) {
   GuidanceOptions o;
   o.scenario = shortScenario(3000);
+  o.recordingPath = tempFile("fault.nsrec").string();
   auto robot = robotAtTheNeedleBase(o.scenario);
   ASSERT_TRUE(robot) << robot.error();
   RobotLink& link = **robot;
@@ -187,6 +189,14 @@ TEST(GuidanceSession, ARobotFaultStopsTheSession) {
   ASSERT_TRUE((*s)->wait(30s));
   EXPECT_EQ((*s)->result()->value().status, "cancelled");
   EXPECT_EQ((*s)->reason(), "the robot left the insertion (fault)");
+  RecordingSamples recorded;
+  ASSERT_NO_FATAL_FAILURE(readRecording(o.recordingPath, recorded));
+  const auto fault = std::find_if(recorded.events.begin(), recorded.events.end(), [](const EventSample& e) {
+    return e.kind == "robot_state" && e.message.rfind("fault", 0) == 0;
+  });
+  ASSERT_NE(fault, recorded.events.end()) << recorded.events.size() << " events";
+  EXPECT_NE(fault->message.find("link"), std::string::npos) << fault->message;  // why: the lost link
+  std::printf("recorded: %s\n", fault->message.c_str());
 }
 
 }  // namespace
@@ -481,6 +491,10 @@ TEST(GuidanceSession, TheRecordingHoldsTheRealRobotsPoses) {
         << "command " << i;
     EXPECT_EQ(all->commands[i].command, static_cast<int>(i));
   }
+  // The end of the session stops the robot; the robot's answer is in the record.
+  EXPECT_TRUE(std::any_of(all->events.begin(), all->events.end(), [](const EventSample& e) {
+    return e.kind == "robot_state" && e.message.rfind("stopped", 0) == 0;
+  })) << "no robot_state 'stopped' among " << all->events.size() << " events";
 }
 
 // A robot that does not follow the rotations: its orientation falls behind while its position keeps

@@ -32,6 +32,7 @@ class IgtlRobotLink final : public RobotLink {
   RobotState state() const override { return state_.load(); }
   std::optional<engine::Pose> lastPose() const override;
   std::vector<RobotEvent> pollEvents() override;
+  void setEventTap(std::function<void(const RobotEvent&)> tap) override;
 
   struct Counters {
     std::uint64_t poses = 0, targetsSent = 0, targetsClamped = 0, rejected = 0;
@@ -76,6 +77,7 @@ class IgtlRobotLink final : public RobotLink {
   std::deque<Request> inbox_;
   mutable std::mutex eventsMutex_;
   std::deque<RobotEvent> events_;
+  std::function<void(const RobotEvent&)> tap_;  // eventsMutex_
   mutable std::mutex poseMutex_;
   std::optional<engine::Pose> lastPose_;
   Counters counters_;  // under poseMutex_

@@ -6,6 +6,7 @@
 // frame, SI units (m); the wire carries millimetres.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,6 +75,11 @@ class RobotLink {
   virtual std::optional<engine::Pose> lastPose() const = 0;
   // Everything that happened since the last call, oldest first; never blocks.
   virtual std::vector<RobotEvent> pollEvents() = 0;
+  // Also hands each event to `tap` as it happens (for a recorder: the guidance session writes the
+  // link's events into the incident record), on the thread that produced it and with the link's event
+  // lock held: the tap must be short and must not call the link. pollEvents() still gets every event.
+  // Empty: none. One tap at a time; setting one replaces the last.
+  virtual void setEventTap(std::function<void(const RobotEvent&)> tap) = 0;
 };
 
 // A pose [m] as an OpenIGTLink matrix [mm], and back (the rotation re-orthonormalised: the wire has

@@ -20,6 +20,7 @@ class SimulatedRobotLink final : public RobotLink {
   RobotState state() const override { return link_->state(); }
   std::optional<engine::Pose> lastPose() const override { return link_->lastPose(); }
   std::vector<RobotEvent> pollEvents() override { return link_->pollEvents(); }
+  void setEventTap(std::function<void(const RobotEvent&)> tap) override { link_->setEventTap(std::move(tap)); }
 
   RobotSimServer& robot() { return *robot_; }
   IgtlRobotLink& link() { return *link_; }
