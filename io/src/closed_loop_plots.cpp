@@ -168,6 +168,8 @@ Figure sweepFigure(const std::string& param, const std::vector<SweepPoint>& poin
   PlotSeries mean{"mean error", {}, {}, kBlue, SeriesStyle::linePoints, 2};
   PlotSeries max{"max error", {}, {}, kRed, SeriesStyle::linePoints, 2};
   PlotSeries stuck{"stuck", {}, {}, kBlack, SeriesStyle::rings, 2};
+  // A run that failed (the controller's simulation, or the plant's) is marked apart from a local minimum.
+  PlotSeries failed{"failed", {}, {}, kPurple, SeriesStyle::rings, 2};
   std::vector<SweepPoint> sorted = points;
   std::stable_sort(sorted.begin(), sorted.end(), [](const SweepPoint& a, const SweepPoint& b) { return a.value < b.value; });
   double ymax = 0.0;
@@ -181,12 +183,16 @@ Figure sweepFigure(const std::string& param, const std::vector<SweepPoint>& poin
     if (q.status == "stuck") {
       stuck.x.push_back(q.value * scale);
       stuck.y.push_back(q.meanError * kMm);
+    } else if (q.status == "failed" || q.status == "plant_failed") {
+      failed.x.push_back(q.value * scale);
+      failed.y.push_back(q.meanError * kMm);
     }
   }
   if (!mean.x.empty()) p.yRange = std::array<double, 2>{0.0, std::max(ymax, 1e-3)};
   p.series.push_back(std::move(mean));
   p.series.push_back(std::move(max));
   if (!stuck.x.empty()) p.series.push_back(std::move(stuck));
+  if (!failed.x.empty()) p.series.push_back(std::move(failed));
   f.panels.push_back(std::move(p));
   return f;
 }

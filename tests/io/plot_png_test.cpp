@@ -220,14 +220,22 @@ TEST(ClosedLoopPlots, FiguresShowTheSamplesInMillimetres) {
   ASSERT_TRUE(series(paths.panels[0], "obstacle"));
   ASSERT_TRUE(series(paths.panels[0], "desired (rest)"));
 
-  const Figure sw = sweepFigure("d_n", {{0.040, 0.001, 0.002, "reached"}, {0.005, 0.0005, 0.0009, "stuck"}});
+  const Figure sw = sweepFigure("d_n", {{0.040, 0.001, 0.002, "reached"}, {0.005, 0.0005, 0.0009, "stuck"},
+                                        {0.020, 0.0007, 0.0011, "plant_failed"}, {0.010, 0.0006, 0.001, "failed"}});
   const PlotSeries& mean = sw.panels[0].series[0];
-  ASSERT_EQ(mean.x.size(), 2u);
+  ASSERT_EQ(mean.x.size(), 4u);
   EXPECT_DOUBLE_EQ(mean.x[0], 5.0);  // sorted, in mm
-  EXPECT_DOUBLE_EQ(mean.y[1], 1.0);
+  EXPECT_DOUBLE_EQ(mean.y[3], 1.0);
   EXPECT_EQ(sw.panels[0].xLabel, "d_n [mm]");
-  ASSERT_EQ(sw.panels[0].series.size(), 3u);
-  EXPECT_EQ(sw.panels[0].series[2].x.size(), 1u);  // the stuck run marked
+  ASSERT_EQ(sw.panels[0].series.size(), 4u);
+  const PlotSeries* stuck = series(sw.panels[0], "stuck");
+  const PlotSeries* failed = series(sw.panels[0], "failed");
+  ASSERT_TRUE(stuck && failed);
+  ASSERT_EQ(stuck->x.size(), 1u);  // the stuck run marked
+  EXPECT_DOUBLE_EQ(stuck->x[0], 5.0);
+  ASSERT_EQ(failed->x.size(), 2u);  // both failures, in order of the value: 10 and 20 mm
+  EXPECT_DOUBLE_EQ(failed->x[0], 10.0);
+  EXPECT_DOUBLE_EQ(failed->x[1], 20.0);
 
   test::TempDir dir("plot_closed_loop");
   EXPECT_TRUE(writePlotPng(e, (dir / "e.png").string()).ok());

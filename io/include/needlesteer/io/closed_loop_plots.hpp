@@ -34,7 +34,7 @@ struct SweepPoint {
   std::string status;  // reached, stuck, failed, progressing, plant_failed
 };
 // Mean and max tip error per value of the controller parameter `param` (a scenario key); stuck runs
-// are marked. Lengths (d_n, markers.noise) are shown in mm.
+// are circled in black, failed and plant_failed ones in purple. Lengths (d_n, markers.noise) are shown in mm.
 Figure sweepFigure(const std::string& param, const std::vector<SweepPoint>& points);
 
 }  // namespace needlesteer::io
