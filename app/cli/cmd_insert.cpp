@@ -74,11 +74,11 @@ Command insertCommand() {
       std::cerr << "needlesteer-cli: insert: " << scenario.error() << '\n';
       return kExitFailure;
     }
-    for (const char* side : {"set", "plant", "controller"}) {
-      for (const auto& kv : args.values(side)) {
+    // --set takes the scenario's keys as they are; --plant and --controller one simulation's.
+    for (const auto& [option, prefix] : {std::pair{"set", ""}, {"plant", "plant."}, {"controller", "controller."}}) {
+      for (const auto& kv : args.values(option)) {
         const auto eq = kv.find('=');
-        if (eq == std::string::npos || eq == 0) return usageError("insert", "--" + std::string(side) + " needs KEY=VALUE, got '" + kv + "'");
-        const std::string prefix = std::string(side) == "set" ? "" : std::string(side) + ".";
+        if (eq == std::string::npos || eq == 0) return usageError("insert", "--" + std::string(option) + " needs KEY=VALUE, got '" + kv + "'");
         const std::string key = prefix + kv.substr(0, eq);
         if (auto st = engine::applyOverride(*scenario, key, kv.substr(eq + 1)); !st) return usageError("insert", st.error());
       }

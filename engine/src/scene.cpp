@@ -112,20 +112,19 @@ Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
   if (!needleDx.allFinite() || !tissueDx.allFinite()) return makeError("the corrective motion is not finite");
   const double moveLimit = (maxStepMove_ > 0 ? 1.0 : 0.1) * sceneSize_;
   double largest = 0;
-  for (int n = 0; n < needle().nodeCount(); ++n) {
-    const double m = needleDx.segment<3>(6 * n).norm();
-    if (m > moveLimit)
-      return makeError("the needle node " + std::to_string(n) + " would move " + std::to_string(m * 1e3) +
-                       " mm in one step (divergence)");
-    largest = std::max(largest, m);
-  }
-  for (int n = 0; n < tissue_->nodeCount(); ++n) {
-    const double m = tissueDx.segment<3>(3 * n).norm();
-    if (m > moveLimit)
-      return makeError("the tissue node " + std::to_string(n) + " would move " + std::to_string(m * 1e3) +
-                       " mm in one step (divergence)");
-    largest = std::max(largest, m);
-  }
+  // The nodes' translations are the first 3 of every `stride` entries of dx.
+  auto check = [&](const Eigen::VectorXd& dx, int stride, const char* what) -> Status {
+    for (Eigen::Index n = 0; n < dx.size() / stride; ++n) {
+      const double m = dx.segment<3>(stride * n).norm();
+      if (m > moveLimit)
+        return makeError(std::string("the ") + what + " node " + std::to_string(n) + " would move " +
+                         std::to_string(m * 1e3) + " mm in one step (divergence)");
+      largest = std::max(largest, m);
+    }
+    return {};
+  };
+  if (Status st = check(needleDx, 6, "needle"); !st) return st;
+  if (Status st = check(tissueDx, 3, "tissue"); !st) return st;
   // The damped Newton step (SceneDescription::stepLength), shortened to maxStepMove; the increments
   // stay whole.
   double alpha = stepLength_;
@@ -133,7 +132,6 @@ Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
   needle_->model().applyIncrement(needleDx, alpha);
   tissue_->applyIncrement(tissueDx, alpha);
   appliedFraction_ = alpha;
-  largestMove_ = largest;
   return {};
 }
 
@@ -188,7 +186,6 @@ Result<StepReport> Scene::attemptStep() {
   report.times.correctiveMotion = msSince(t0);
 
   report.stepFraction = appliedFraction_;
-  report.largestMove = largestMove_;
   report.constraintRows = rows_.rows();
   report.punctured = insertion_->punctured();
   report.couplingPoints = static_cast<int>(insertion_->couplingPoints().size());

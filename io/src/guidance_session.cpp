@@ -152,9 +152,10 @@ void GuidanceSession::event(const std::string& kind, const std::string& message)
 }
 
 namespace {
-// A robot link's event as a recording event (kind, message); nothing for a pose (the session records
-// the robot's pose at each command) or a target that went out as requested (robot_commands has it).
-std::optional<EventSample> recordedRobotEvent(const RobotEvent& e, double t) {
+// A robot link's event as a recording event (kind, message; the caller sets the time); nothing for a
+// pose (the session records the robot's pose at each command) or a target that went out as requested
+// (robot_commands has it).
+std::optional<EventSample> recordedRobotEvent(const RobotEvent& e) {
   char buf[160];
   switch (e.kind) {
     case RobotEventKind::stateChanged: {
@@ -163,19 +164,19 @@ std::optional<EventSample> recordedRobotEvent(const RobotEvent& e, double t) {
         std::snprintf(buf, sizeof buf, " (detected %.1f ms after the last pose)", e.detectionLatency * 1e3);
         text += buf;
       }
-      return EventSample{t, "robot_state", text};
+      return EventSample{0, "robot_state", text};
     }
     case RobotEventKind::status:
-      return EventSample{t, "robot_status", std::to_string(e.status.code) + " " + e.status.errorName +
+      return EventSample{0, "robot_status", std::to_string(e.status.code) + " " + e.status.errorName +
                                                 (e.status.text.empty() ? "" : ": " + e.status.text)};
-    case RobotEventKind::acknowledged: return EventSample{t, "robot_ack", e.text};
+    case RobotEventKind::acknowledged: return EventSample{0, "robot_ack", e.text};
     case RobotEventKind::targetSent:
       if (!e.clamped) return std::nullopt;
       std::snprintf(buf, sizeof buf, "target clamped by the link's limits: sent %.3f mm short of the request",
                     (e.requested.position - e.pose.position).norm() * 1e3);
-      return EventSample{t, "robot_clamp", buf};
-    case RobotEventKind::rejected: return EventSample{t, "robot_rejected", e.text};
-    case RobotEventKind::error: return EventSample{t, "robot_error", e.text};
+      return EventSample{0, "robot_clamp", buf};
+    case RobotEventKind::rejected: return EventSample{0, "robot_rejected", e.text};
+    case RobotEventKind::error: return EventSample{0, "robot_error", e.text};
     case RobotEventKind::pose: return std::nullopt;
   }
   return std::nullopt;
@@ -478,7 +479,10 @@ void GuidanceSession::run() {
   if (options_.robot && recording_) {
     RecordingWriter* rec = recording_.get();
     options_.robot->setEventTap([rec](const RobotEvent& e) {
-      if (auto s = recordedRobotEvent(e, rec->now())) rec->add(std::move(*s));
+      if (auto s = recordedRobotEvent(e)) {  // a pose (100 a second) costs no clock read
+        s->time = rec->now();
+        rec->add(std::move(*s));
+      }
     });
   }
   engine::ClosedLoopHooks hooks;

@@ -229,14 +229,12 @@ TEST(GuidanceSession, ARobotAwayFromTheStartGetsNoTarget) {
   EXPECT_EQ((*robot)->robot().targetsReceived(), 0u);
   EXPECT_TRUE(test::reachState(link, RobotState::stopped));  // and it was stopped
   // The recording says the same: no target sent, and where the robot was when it was checked.
-  auto reader = RecordingReader::open(o.recordingPath);
-  ASSERT_TRUE(reader) << reader.error();
-  auto all = reader->samples();
-  ASSERT_TRUE(all) << all.error();
-  EXPECT_TRUE(all->commands.empty());
-  const auto fromRobot = std::find_if(all->poses.begin(), all->poses.end(), [](const auto& p) { return p.source == "robot"; });
-  ASSERT_NE(fromRobot, all->poses.end());
-  EXPECT_NEAR(fromRobot->pose.position.y(), sim.home.position.y(), 1e-6);  // 10 mm aside, as it was
+  RecordingSamples recorded;
+  ASSERT_NO_FATAL_FAILURE(readRecording(o.recordingPath, recorded));
+  EXPECT_TRUE(recorded.commands.empty());
+  const std::vector<engine::Pose> fromRobot = robotPoses(recorded);
+  ASSERT_FALSE(fromRobot.empty());
+  EXPECT_NEAR(fromRobot.front().position.y(), sim.home.position.y(), 1e-6);  // 10 mm aside, as it was
 }
 
 // A robot paused from its own panel pauses the session (no command runs ahead of it).
@@ -475,7 +473,6 @@ TEST(GuidanceSession, TheRecordingHoldsTheRealRobotsPoses) {
   const auto targets = (*robot)->robot().receivedTargets();
   RecordingSamples recorded;
   ASSERT_NO_FATAL_FAILURE(readRecording(o.recordingPath, recorded));
-  const RecordingSamples* all = &recorded;
   const std::vector<engine::Pose> seen = robotPoses(recorded);
   ASSERT_EQ(seen.size(), 40u);
   ASSERT_EQ(targets.size(), seen.size());
@@ -484,17 +481,17 @@ TEST(GuidanceSession, TheRecordingHoldsTheRealRobotsPoses) {
   // robot_commands: one per target the link accepted. The link limits the speed of what it puts on
   // the wire, so the robot read each a little behind (measured: up to 0.12 mm), within the start
   // tolerance.
-  ASSERT_EQ(all->commands.size(), targets.size());
+  ASSERT_EQ(recorded.commands.size(), targets.size());
   for (std::size_t i = 0; i < targets.size(); ++i) {
-    ASSERT_TRUE(all->commands[i].target);
-    EXPECT_LT((all->commands[i].target->position - targets[i].pose.position).norm(), o.startTolerance)
+    ASSERT_TRUE(recorded.commands[i].target);
+    EXPECT_LT((recorded.commands[i].target->position - targets[i].pose.position).norm(), o.startTolerance)
         << "command " << i;
-    EXPECT_EQ(all->commands[i].command, static_cast<int>(i));
+    EXPECT_EQ(recorded.commands[i].command, static_cast<int>(i));
   }
   // The end of the session stops the robot; the robot's answer is in the record.
-  EXPECT_TRUE(std::any_of(all->events.begin(), all->events.end(), [](const EventSample& e) {
+  EXPECT_TRUE(std::any_of(recorded.events.begin(), recorded.events.end(), [](const EventSample& e) {
     return e.kind == "robot_state" && e.message.rfind("stopped", 0) == 0;
-  })) << "no robot_state 'stopped' among " << all->events.size() << " events";
+  })) << "no robot_state 'stopped' among " << recorded.events.size() << " events";
 }
 
 // A robot that does not follow the rotations: its orientation falls behind while its position keeps
@@ -556,17 +553,16 @@ TEST(GuidanceSession, ARealFoamSessionWaitsForASlowRobot) {
   EXPECT_EQ(r->value().commands, 200);
   RecordingSamples recorded;
   ASSERT_NO_FATAL_FAILURE(readRecording(o.recordingPath, recorded));
-  const RecordingSamples* all = &recorded;
   const std::vector<engine::Pose> seen = robotPoses(recorded);
   ASSERT_EQ(seen.size(), 200u);
-  ASSERT_EQ(all->commands.size(), 200u);  // re-sent targets are not recorded again
-  double worst = 0, moved = 0;
+  ASSERT_EQ(recorded.commands.size(), 200u);  // re-sent targets are not recorded again
+  double worst = 0;
   for (std::size_t i = 1; i < seen.size(); ++i) {
-    ASSERT_TRUE(all->commands[i - 1].target);
-    worst = std::max(worst, (seen[i].position - all->commands[i - 1].target->position).norm());
+    ASSERT_TRUE(recorded.commands[i - 1].target);
+    worst = std::max(worst, (seen[i].position - recorded.commands[i - 1].target->position).norm());
   }
-  moved = (seen.back().position - seen.front().position).norm();
-  std::printf("slow robot: %d commands, the robot %.2f mm from its last target at most, %.1f mm travelled\n",
+  const double moved = (seen.back().position - seen.front().position).norm();
+  std::printf("slow robot: %d commands, the robot %.2f mm from its last target at most, %.1f mm from its start\n",
               r->value().commands, worst * 1e3, moved * 1e3);
   EXPECT_LE(worst, o.followTolerance + 1e-6);  // + the wire's float32 millimetres
   EXPECT_GT(moved, 0.020);  // it really moved: 200 commands of up to 0.27 mm

@@ -69,7 +69,6 @@ struct StepReport {
   double contactForce = 0;
   bool exactFallback = false;  // the fast tissue step failed and this step was redone exactly
   double stepFraction = 1.0;   // the fraction of the increment applied (the step length, or less: maxStepMove)
-  double largestMove = 0.0;    // the largest node move of the whole increment [m]
 };
 
 struct SceneState {
@@ -155,7 +154,7 @@ class Scene {
   int baseRow_ = 0;
   double stepLength_ = 1.0;
   double maxStepMove_ = 0.0;
-  double appliedFraction_ = 1.0, largestMove_ = 0.0;  // of the last corrective motion
+  double appliedFraction_ = 1.0;  // of the last corrective motion
   Eigen::VectorXd needleDx_, tissueDx_;  // the last step's whole increments
   int observationRow_ = 0;
   Eigen::VectorXd tissueLoad_, needleLoad_;
