@@ -27,10 +27,20 @@ if(NOT NEEDLESTEER_ENGINE_ONLY)
   add_dependencies(needlesteer_io_tests needlesteer-cli)
   target_link_libraries(needlesteer_io_tests PRIVATE needlesteer::openigtlink)
   # A few io tests check an internal piece directly (e.g. the simulated robot's plant).
-  target_include_directories(needlesteer_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
+  target_include_directories(needlesteer_io_tests PRIVATE ${PROJECT_SOURCE_DIR}/io/devices/src)
+  # The figures rendered offscreen as the command line renders them: no QApplication, no display.
+  needlesteer_gtest(needlesteer_plots_tests unit GLOBS plots/*_test.cpp LIBS needlesteer_plots)
   add_subdirectory(ui)
   add_subdirectory(app)
 endif()
+
+# Every #include against the layers of docs/architecture.md and the io domains of io/domains.cmake.
+add_test(NAME layers.includes COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
+# The same check on a tree that breaks each rule once (tests/data/layers/): it must find all six.
+add_test(NAME layers.includes.catches COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/layers
+  -DDOMAINS=${PROJECT_SOURCE_DIR}/io/domains.cmake -DEXPECT_VIOLATIONS=6 -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
+set_tests_properties(layers.includes layers.includes.catches PROPERTIES LABELS unit)
 
 if(NEEDLESTEER_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -1,4 +1,6 @@
-# needlesteer_ui: windows, views, panels, workflow steps, undo, translations.
+# needlesteer_ui: windows, views, panels, workflow steps, undo, translations; needlesteer_plots (ui/plots/):
+# the figures that the command line renders too.
+add_subdirectory(plots)
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 
@@ -21,6 +23,6 @@ qt5_add_resources(_i18n_sources ${_i18n_qrc} OPTIONS -name i18n)
 needlesteer_library(needlesteer_ui ${CMAKE_CURRENT_SOURCE_DIR})
 target_sources(needlesteer_ui PRIVATE ${PROJECT_SOURCE_DIR}/resources/needlesteer.qrc ${_i18n_sources})
 target_link_libraries(needlesteer_ui
-  PUBLIC needlesteer_io Qt5::Widgets ${VTK_LIBRARIES}
+  PUBLIC needlesteer_io needlesteer_plots Qt5::Widgets ${VTK_LIBRARIES}
   PRIVATE Qt5::Concurrent Qt5::Charts)
 vtk_module_autoinit(TARGETS needlesteer_ui MODULES ${VTK_LIBRARIES})

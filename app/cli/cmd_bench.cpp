@@ -4,7 +4,7 @@
 
 #include "command.hpp"
 #include "needlesteer/engine/forward_benchmark.hpp"
-#include "needlesteer/io/scenario_file.hpp"
+#include "needlesteer/io/files/scenario_file.hpp"
 
 namespace needlesteer::cli {
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "needlesteer/io/camera_calibration.hpp"
+#include "needlesteer/io/camera/camera_calibration.hpp"
 
 namespace needlesteer::cli {
 

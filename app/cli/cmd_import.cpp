@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "needlesteer/io/image_import.hpp"
+#include "needlesteer/io/imaging/image_import.hpp"
 
 namespace needlesteer::cli {
 

@@ -6,8 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "needlesteer/io/closed_loop_plots.hpp"
-#include "needlesteer/io/scenario_file.hpp"
+#include "needlesteer/ui/plots/closed_loop_figures.hpp"
+#include "needlesteer/ui/plots/figure_png.hpp"
+#include "needlesteer/io/files/scenario_file.hpp"
 
 namespace needlesteer::cli {
 
@@ -108,10 +109,10 @@ Command insertCommand() {
         return kExitFailure;
       }
       const std::filesystem::path dir(*out);
-      if (auto st = io::writePlotPng(io::errorDepthFigure(*r), (dir / "error_depth.png").string()); !st) {
+      if (auto st = ui::plots::writeFigurePng(ui::plots::errorDepthFigure(*r), (dir / "error_depth.png").string()); !st) {
         return commandFailure("insert", st.error());
       }
-      if (auto st = io::writePlotPng(io::pathsFigure(io::pathsPlotData(*r, *scenario)), (dir / "paths.png").string());
+      if (auto st = ui::plots::writeFigurePng(ui::plots::pathsFigure(ui::plots::pathsPlotData(*r, *scenario)), (dir / "paths.png").string());
           !st) {
         return commandFailure("insert", st.error());
       }

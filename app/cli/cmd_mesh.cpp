@@ -8,11 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "needlesteer/io/image_import.hpp"
-#include "needlesteer/io/label_image_file.hpp"
-#include "needlesteer/io/meshing.hpp"
-#include "needlesteer/io/tet_mesh_file.hpp"
-#include "needlesteer/io/segmentation.hpp"
+#include "needlesteer/io/imaging/image_import.hpp"
+#include "needlesteer/io/imaging/label_image_file.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
+#include "needlesteer/io/meshing/tet_mesh_file.hpp"
+#include "needlesteer/io/imaging/segmentation.hpp"
 
 namespace needlesteer::cli {
 

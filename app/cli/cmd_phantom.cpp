@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "needlesteer/io/phantom.hpp"
+#include "needlesteer/io/imaging/phantom.hpp"
 
 namespace needlesteer::cli {
 

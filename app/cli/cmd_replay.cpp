@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "needlesteer/io/recording_reader.hpp"
+#include "needlesteer/io/recording/recording_reader.hpp"
 
 namespace needlesteer::cli {
 

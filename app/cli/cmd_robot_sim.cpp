@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "command.hpp"
-#include "needlesteer/io/robot_sim_server.hpp"
-#include "needlesteer/io/scenario_file.hpp"
+#include "needlesteer/io/devices/robot_sim_server.hpp"
+#include "needlesteer/io/files/scenario_file.hpp"
 
 namespace needlesteer::cli {
 

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "needlesteer/io/image_import.hpp"
-#include "needlesteer/io/segmentation.hpp"
+#include "needlesteer/io/imaging/image_import.hpp"
+#include "needlesteer/io/imaging/segmentation.hpp"
 
 namespace needlesteer::cli {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "command.hpp"
-#include "needlesteer/io/scene_file.hpp"
+#include "needlesteer/io/files/scene_file.hpp"
 
 namespace needlesteer::cli {
 

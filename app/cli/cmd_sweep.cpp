@@ -11,8 +11,9 @@
 #include <thread>
 
 #include "command.hpp"
-#include "needlesteer/io/closed_loop_plots.hpp"
-#include "needlesteer/io/scenario_file.hpp"
+#include "needlesteer/ui/plots/closed_loop_figures.hpp"
+#include "needlesteer/ui/plots/figure_png.hpp"
+#include "needlesteer/io/files/scenario_file.hpp"
 
 namespace needlesteer::cli {
 
@@ -150,7 +151,7 @@ Command sweepCommand() {
       j["runs"].push_back(e);
     }
     // The plot needs numeric values; a non-numeric parameter (solver.tissue) gets the table only.
-    std::vector<io::SweepPoint> points;
+    std::vector<ui::plots::SweepPoint> points;
     bool numeric = true;
     for (const auto& run : runs) {
       std::size_t used = 0;
@@ -165,7 +166,7 @@ Command sweepCommand() {
     }
     const std::string png = (std::filesystem::path(*out) / "sweep.png").string();
     if (numeric) {
-      if (auto st = io::writePlotPng(io::sweepFigure(*param, points), png); !st) return commandFailure("sweep", st.error());
+      if (auto st = ui::plots::writeFigurePng(ui::plots::sweepFigure(*param, points), png); !st) return commandFailure("sweep", st.error());
       j["plot"] = png;
     } else {
       j["plot"] = nullptr;

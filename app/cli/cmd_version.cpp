@@ -3,7 +3,7 @@
 
 #include "command.hpp"
 #include "needlesteer/engine/version.hpp"
-#include "needlesteer/io/library_versions.hpp"
+#include "needlesteer/io/common/library_versions.hpp"
 
 namespace needlesteer::cli {
 

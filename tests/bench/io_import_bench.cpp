@@ -8,8 +8,8 @@
 #include <fstream>
 #include <string>
 
-#include "needlesteer/io/image_import.hpp"
-#include "needlesteer/io/phantom.hpp"
+#include "needlesteer/io/imaging/image_import.hpp"
+#include "needlesteer/io/imaging/phantom.hpp"
 
 namespace fs = std::filesystem;
 using namespace needlesteer::io;

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "needlesteer/io/recording_reader.hpp"
-#include "needlesteer/io/recording_writer.hpp"
+#include "needlesteer/io/recording/recording_reader.hpp"
+#include "needlesteer/io/recording/recording_writer.hpp"
 
 namespace fs = std::filesystem;
 using namespace needlesteer;

@@ -5,9 +5,9 @@
 
 #include <random>
 
-#include "needlesteer/io/meshing.hpp"
-#include "needlesteer/io/phantom.hpp"
-#include "needlesteer/io/segmentation.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
+#include "needlesteer/io/imaging/phantom.hpp"
+#include "needlesteer/io/imaging/segmentation.hpp"
 
 using namespace needlesteer::io;
 

@@ -8,7 +8,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <thread>
 
-#include "needlesteer/io/guidance_session.hpp"
+#include "needlesteer/io/guidance/guidance_session.hpp"
 #include "needlesteer/ui/scene_view.hpp"
 
 namespace {

@@ -12,10 +12,10 @@
 #include <iostream>
 #include <random>
 
-#include "needlesteer/io/ar_overlay.hpp"
-#include "needlesteer/io/camera_calibration.hpp"
-#include "needlesteer/io/camera_pose.hpp"
-#include "needlesteer/io/video_source.hpp"
+#include "needlesteer/io/camera/ar_overlay.hpp"
+#include "needlesteer/io/camera/camera_calibration.hpp"
+#include "needlesteer/io/camera/camera_pose.hpp"
+#include "needlesteer/io/camera/video_source.hpp"
 #include "temp_dir.hpp"
 
 namespace needlesteer::io {

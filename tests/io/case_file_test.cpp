@@ -1,6 +1,6 @@
 // Case files: save → open gives back every field bit for bit; corrupt, missing and foreign inputs are
 // errors naming the file; the trajectory's length, curvature and clearance against closed forms.
-#include "needlesteer/io/case_file.hpp"
+#include "needlesteer/io/files/case_file.hpp"
 
 #include "temp_dir.hpp"
 

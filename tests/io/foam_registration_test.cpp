@@ -7,7 +7,7 @@
 #include <random>
 
 #include "needlesteer/engine/paper_setup.hpp"
-#include "needlesteer/io/foam_registration.hpp"
+#include "needlesteer/io/guidance/foam_registration.hpp"
 
 namespace needlesteer::io {
 namespace {

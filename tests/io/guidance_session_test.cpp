@@ -7,14 +7,14 @@
 #include <thread>
 
 #include "robot_test_support.hpp"
-#include "needlesteer/io/foam_registration.hpp"
-#include "needlesteer/io/guidance_session.hpp"
-#include "needlesteer/io/recording_reader.hpp"
-#include "needlesteer/io/robot_igtl_link.hpp"
-#include "needlesteer/io/robot_sim_server.hpp"
-#include "needlesteer/io/robot_simulated_link.hpp"
-#include "needlesteer/io/scenario_file.hpp"
-#include "needlesteer/io/tracker_receiver.hpp"
+#include "needlesteer/io/guidance/foam_registration.hpp"
+#include "needlesteer/io/guidance/guidance_session.hpp"
+#include "needlesteer/io/recording/recording_reader.hpp"
+#include "needlesteer/io/devices/robot_igtl_link.hpp"
+#include "needlesteer/io/devices/robot_sim_server.hpp"
+#include "needlesteer/io/devices/robot_simulated_link.hpp"
+#include "needlesteer/io/files/scenario_file.hpp"
+#include "needlesteer/io/devices/tracker_receiver.hpp"
 
 namespace needlesteer::io {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "needlesteer/io/hand_eye_calibration.hpp"
+#include "needlesteer/io/camera/hand_eye_calibration.hpp"
 
 namespace needlesteer::io {
 namespace {

@@ -8,8 +8,8 @@
 
 #include "igtl_library.hpp"
 #include "igtl_test_support.hpp"
-#include "needlesteer/io/igtl_message.hpp"
-#include "needlesteer/io/igtl_stream_parser.hpp"
+#include "needlesteer/io/devices/igtl_message.hpp"
+#include "needlesteer/io/devices/igtl_stream_parser.hpp"
 
 namespace needlesteer::io {
 namespace {

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "igtl_test_support.hpp"
-#include "needlesteer/io/igtl_message.hpp"
-#include "needlesteer/io/igtl_stream_parser.hpp"
+#include "needlesteer/io/devices/igtl_message.hpp"
+#include "needlesteer/io/devices/igtl_stream_parser.hpp"
 
 namespace needlesteer::io {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-#include "needlesteer/io/image_import.hpp"
+#include "needlesteer/io/imaging/image_import.hpp"
 
 namespace fs = std::filesystem;
 using namespace needlesteer::io;

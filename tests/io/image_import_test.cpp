@@ -2,7 +2,7 @@
 // example images (insighttoolkit5-examples). Expected numbers come from those packages: their README, the
 // DICOM tags as gdcmdump prints them, the raw pixel bytes (gdcmraw, or the .raw files beside the headers),
 // and the NRRD/MetaImage/NIfTI headers.
-#include "needlesteer/io/image_import.hpp"
+#include "needlesteer/io/imaging/image_import.hpp"
 
 #include "temp_dir.hpp"
 

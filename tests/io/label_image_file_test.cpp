@@ -1,7 +1,7 @@
 // Reading back segment's output: a label image round trip through labelsAsVolume, CT values rejected with the
 // voxel named, the tissue's bounds by hand (voxel faces, spacing, origin, a flipped axis), and geometry.json
 // errors naming the file and the entry.
-#include "needlesteer/io/label_image_file.hpp"
+#include "needlesteer/io/imaging/label_image_file.hpp"
 
 #include "temp_dir.hpp"
 

@@ -1,6 +1,6 @@
 // The versions the libraries report at run time must be those of the installed Debian packages
 // (read from dpkg, i.e. from outside NeedleSteer).
-#include "needlesteer/io/library_versions.hpp"
+#include "needlesteer/io/common/library_versions.hpp"
 
 #include <gtest/gtest.h>
 

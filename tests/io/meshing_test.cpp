@@ -1,7 +1,7 @@
 // Meshing: CGAL tetrahedra of a labelled box (volume, count, angles), the paper's 2592-element box mesh of the
 // segmented phantom, the element quality of the Kuhn split (dihedral angles 45/60/90°, radius-edge √3/2),
 // the VTK surface, and markers and trajectory handed over to the engine.
-#include "needlesteer/io/meshing.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
 
 #include "temp_dir.hpp"
 
@@ -12,8 +12,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "needlesteer/io/phantom.hpp"
-#include "needlesteer/io/tet_mesh_file.hpp"
+#include "needlesteer/io/imaging/phantom.hpp"
+#include "needlesteer/io/meshing/tet_mesh_file.hpp"
 
 using namespace needlesteer;
 using namespace needlesteer::io;

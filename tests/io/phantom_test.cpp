@@ -1,6 +1,6 @@
 // The demo phantom: geometry of the paper's set-up, realistic HU, partial volume, noise, determinism, and
 // the same volume whether it is read back from its NRRD or from its DICOM series.
-#include "needlesteer/io/phantom.hpp"
+#include "needlesteer/io/imaging/phantom.hpp"
 
 #include "temp_dir.hpp"
 
@@ -13,7 +13,7 @@
 #include <iterator>
 #include <numeric>
 
-#include "needlesteer/io/image_import.hpp"
+#include "needlesteer/io/imaging/image_import.hpp"
 
 namespace fs = std::filesystem;
 using namespace needlesteer::io;

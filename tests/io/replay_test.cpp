@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "needlesteer/io/recording_writer.hpp"
-#include "needlesteer/io/replay_timeline.hpp"
+#include "needlesteer/io/recording/recording_writer.hpp"
+#include "needlesteer/io/recording/replay_timeline.hpp"
 #include "temp_dir.hpp"
 
 namespace needlesteer::io {

@@ -4,7 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "needlesteer/io/robot_limits.hpp"
+#include "needlesteer/io/devices/robot_limits.hpp"
 
 namespace needlesteer::io {
 namespace {

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "igtl_test_support.hpp"
-#include "needlesteer/io/igtl_channel.hpp"
-#include "needlesteer/io/robot_igtl_link.hpp"
+#include "needlesteer/io/devices/igtl_channel.hpp"
+#include "needlesteer/io/devices/robot_igtl_link.hpp"
 
 namespace needlesteer::test {
 

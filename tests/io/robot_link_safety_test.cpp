@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "robot_link_peer.hpp"
-#include "needlesteer/io/robot_sim_server.hpp"
+#include "needlesteer/io/devices/robot_sim_server.hpp"
 
 namespace needlesteer::io {
 namespace {

@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "igtl_test_support.hpp"
-#include "needlesteer/io/robot_igtl_link.hpp"
-#include "needlesteer/io/robot_sim_server.hpp"
+#include "needlesteer/io/devices/robot_igtl_link.hpp"
+#include "needlesteer/io/devices/robot_sim_server.hpp"
 
 namespace needlesteer::io {
 namespace {

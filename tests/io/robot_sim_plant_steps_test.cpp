@@ -1,4 +1,4 @@
-// The simulated robot's plant (io/src/robot_sim_plant.hpp) moves its needle in increments of at most
+// The simulated robot's plant (io/devices/src/robot_sim_plant.hpp) moves its needle in increments of at most
 // 0.1 mm, up to 10 a call: the server's plant thread samples the robot at times set by the machine's
 // load, and the foam must not depend on them. Deterministic, no threads, no network.
 #include <gtest/gtest.h>

@@ -11,9 +11,9 @@
 #include "igtl_test_support.hpp"
 #include "needlesteer/engine/paper_scene.hpp"
 #include "needlesteer/engine/paper_setup.hpp"
-#include "needlesteer/io/robot_igtl_link.hpp"
-#include "needlesteer/io/robot_sim_server.hpp"
-#include "needlesteer/io/tracker_receiver.hpp"
+#include "needlesteer/io/devices/robot_igtl_link.hpp"
+#include "needlesteer/io/devices/robot_sim_server.hpp"
+#include "needlesteer/io/devices/tracker_receiver.hpp"
 
 namespace needlesteer::io {
 namespace {

@@ -12,7 +12,7 @@
 #include <regex>
 
 #include "igtl_test_support.hpp"
-#include "needlesteer/io/robot_igtl_link.hpp"
+#include "needlesteer/io/devices/robot_igtl_link.hpp"
 
 extern char** environ;
 

@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "robot_test_support.hpp"
-#include "needlesteer/io/robot_simulated_link.hpp"
+#include "needlesteer/io/devices/robot_simulated_link.hpp"
 
 namespace needlesteer::io {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "needlesteer/io/robot_state.hpp"
+#include "needlesteer/io/devices/robot_state.hpp"
 
 namespace needlesteer::io {
 namespace {

@@ -3,7 +3,7 @@
 #include <chrono>
 
 #include "igtl_test_support.hpp"
-#include "needlesteer/io/robot_link.hpp"
+#include "needlesteer/io/devices/robot_link.hpp"
 
 namespace needlesteer::test {
 

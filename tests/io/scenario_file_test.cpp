@@ -2,7 +2,7 @@
 // keys the issue requires (tissue.E, tissue.nu, mu_n, d_n, needle.E, markers.noise) change exactly their
 // field on the side they name, and unknown keys, wrong JSON types, out-of-range values and bad JSON are
 // errors naming the file and the key.
-#include "needlesteer/io/scenario_file.hpp"
+#include "needlesteer/io/files/scenario_file.hpp"
 
 #include "temp_dir.hpp"
 

@@ -1,7 +1,7 @@
 // Scene files: the examples parse, the three mesh sources agree, every mistake gets a message naming the
 // file and the JSON path (or the line, or the element), and the physics through a file matches beam theory.
-#include "needlesteer/io/scene_file.hpp"
-#include "needlesteer/io/tet_mesh_file.hpp"
+#include "needlesteer/io/files/scene_file.hpp"
+#include "needlesteer/io/meshing/tet_mesh_file.hpp"
 
 #include <gtest/gtest.h>
 

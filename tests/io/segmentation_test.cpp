@@ -1,6 +1,6 @@
 // Segmentation of the demo phantom against its ground truth (markers within 0.2 mm, centerline within 0.3 mm
 // mean, the foam box's volume), and clear errors for images that are not a CT of it.
-#include "needlesteer/io/segmentation.hpp"
+#include "needlesteer/io/imaging/segmentation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <limits>
 
-#include "needlesteer/io/phantom.hpp"
+#include "needlesteer/io/imaging/phantom.hpp"
 
 using namespace needlesteer::io;
 

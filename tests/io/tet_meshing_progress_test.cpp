@@ -7,7 +7,7 @@
 #include <atomic>
 #include <vector>
 
-#include "needlesteer/io/meshing.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
 
 using namespace needlesteer;
 using namespace needlesteer::io;

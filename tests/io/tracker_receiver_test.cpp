@@ -6,10 +6,10 @@
 #include <chrono>
 
 #include "igtl_test_support.hpp"
-#include "needlesteer/io/hand_eye_calibration.hpp"
-#include "needlesteer/io/robot_link.hpp"
-#include "needlesteer/io/robot_sim_server.hpp"
-#include "needlesteer/io/tracker_receiver.hpp"
+#include "needlesteer/io/camera/hand_eye_calibration.hpp"
+#include "needlesteer/io/devices/robot_link.hpp"
+#include "needlesteer/io/devices/robot_sim_server.hpp"
+#include "needlesteer/io/devices/tracker_receiver.hpp"
 
 namespace needlesteer::io {
 namespace {

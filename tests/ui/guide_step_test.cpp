@@ -21,12 +21,12 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtCharts/QLineSeries>
 
-#include "needlesteer/io/igtl_channel.hpp"
-#include "needlesteer/io/recording_reader.hpp"
-#include "needlesteer/io/recording_writer.hpp"
-#include "needlesteer/io/scenario_file.hpp"
-#include "needlesteer/io/tracker_receiver.hpp"
-#include "needlesteer/io/robot_simulated_link.hpp"
+#include "needlesteer/io/devices/igtl_channel.hpp"
+#include "needlesteer/io/recording/recording_reader.hpp"
+#include "needlesteer/io/recording/recording_writer.hpp"
+#include "needlesteer/io/files/scenario_file.hpp"
+#include "needlesteer/io/devices/tracker_receiver.hpp"
+#include "needlesteer/io/devices/robot_simulated_link.hpp"
 #include "needlesteer/ui/ar_camera_pane.hpp"
 #include "needlesteer/ui/ar_view.hpp"
 #include "needlesteer/ui/guide_panel.hpp"

@@ -9,7 +9,7 @@
 #include <array>
 #include <set>
 
-#include "needlesteer/io/phantom.hpp"
+#include "needlesteer/io/imaging/phantom.hpp"
 
 namespace needlesteer::ui::test {
 

@@ -20,8 +20,8 @@
 #include <cmath>
 #include <set>
 
-#include "needlesteer/io/recording_writer.hpp"
-#include "needlesteer/io/scenario_file.hpp"
+#include "needlesteer/io/recording/recording_writer.hpp"
+#include "needlesteer/io/files/scenario_file.hpp"
 #include "needlesteer/ui/replay_panel.hpp"
 #include "needlesteer/ui/task_runner.hpp"
 

@@ -21,10 +21,10 @@
 #include <map>
 #include <set>
 
-#include "needlesteer/io/hand_eye_calibration.hpp"
-#include "needlesteer/io/robot_sim_server.hpp"
-#include "needlesteer/io/robot_simulated_link.hpp"
-#include "needlesteer/io/tracker_receiver.hpp"
+#include "needlesteer/io/camera/hand_eye_calibration.hpp"
+#include "needlesteer/io/devices/robot_sim_server.hpp"
+#include "needlesteer/io/devices/robot_simulated_link.hpp"
+#include "needlesteer/io/devices/tracker_receiver.hpp"
 #include "needlesteer/ui/robot_panel.hpp"
 
 using namespace needlesteer;

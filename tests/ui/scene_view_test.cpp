@@ -14,7 +14,7 @@
 #include <vtkSmartVolumeMapper.h>
 #include <vtkVolume.h>
 
-#include "needlesteer/io/meshing.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
 #include "needlesteer/ui/scene_view.hpp"
 #include "needlesteer/ui/view_sampling.hpp"
 #include "phantom_fixture.hpp"

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <memory>
 
-#include "needlesteer/io/segmentation.hpp"
+#include "needlesteer/io/imaging/segmentation.hpp"
 #include "needlesteer/ui/slice_view.hpp"
 #include "phantom_fixture.hpp"
 

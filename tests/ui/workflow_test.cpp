@@ -21,7 +21,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "needlesteer/io/phantom.hpp"
+#include "needlesteer/io/imaging/phantom.hpp"
 #include "needlesteer/ui/case_document.hpp"
 #include "needlesteer/ui/import_panel.hpp"
 #include "needlesteer/ui/main_window.hpp"

@@ -14,7 +14,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "needlesteer/io/video_source.hpp"
+#include "needlesteer/io/camera/video_source.hpp"
 
 namespace needlesteer::ui {
 

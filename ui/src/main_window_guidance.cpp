@@ -8,9 +8,9 @@
 #include <QGridLayout>
 #include <QStackedWidget>
 
-#include "needlesteer/io/case_scenario.hpp"
-#include "needlesteer/io/foam_registration.hpp"
-#include "needlesteer/io/tracker_receiver.hpp"
+#include "needlesteer/io/files/case_scenario.hpp"
+#include "needlesteer/io/guidance/foam_registration.hpp"
+#include "needlesteer/io/devices/tracker_receiver.hpp"
 #include "needlesteer/ui/ar_camera_pane.hpp"
 #include "needlesteer/ui/ar_view.hpp"
 #include "needlesteer/ui/case_document.hpp"

@@ -23,7 +23,7 @@
 #include <cmath>
 #include <limits>
 
-#include "needlesteer/io/scenario_file.hpp"
+#include "needlesteer/io/files/scenario_file.hpp"
 #include "needlesteer/ui/task_runner.hpp"
 
 namespace needlesteer::ui {

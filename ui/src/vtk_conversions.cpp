@@ -11,7 +11,7 @@
 #include <vtkShortArray.h>
 #include <vtkUnstructuredGrid.h>
 
-#include "needlesteer/io/meshing.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
 
 namespace needlesteer::ui {
 

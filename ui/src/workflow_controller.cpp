@@ -7,10 +7,10 @@
 #include <memory>
 
 #include "needlesteer/engine/closed_loop.hpp"
-#include "needlesteer/io/case_scenario.hpp"
-#include "needlesteer/io/meshing.hpp"
-#include "needlesteer/io/phantom.hpp"
-#include "needlesteer/io/segmentation.hpp"
+#include "needlesteer/io/files/case_scenario.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
+#include "needlesteer/io/imaging/phantom.hpp"
+#include "needlesteer/io/imaging/segmentation.hpp"
 #include "needlesteer/ui/case_document.hpp"
 #include "needlesteer/ui/task_runner.hpp"
 

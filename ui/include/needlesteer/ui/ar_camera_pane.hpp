@@ -14,10 +14,10 @@
 #include <optional>
 #include <vector>
 
-#include "needlesteer/io/ar_overlay.hpp"
-#include "needlesteer/io/camera_frame.hpp"
-#include "needlesteer/io/camera_intrinsics.hpp"
-#include "needlesteer/io/camera_pose.hpp"
+#include "needlesteer/io/camera/ar_overlay.hpp"
+#include "needlesteer/io/camera/camera_frame.hpp"
+#include "needlesteer/io/camera/camera_intrinsics.hpp"
+#include "needlesteer/io/camera/camera_pose.hpp"
 
 class QCheckBox;
 class QLabel;

@@ -9,10 +9,10 @@
 #include <memory>
 #include <optional>
 
-#include "needlesteer/io/case_file.hpp"
-#include "needlesteer/io/meshing.hpp"
-#include "needlesteer/io/segmentation.hpp"
-#include "needlesteer/io/volume.hpp"
+#include "needlesteer/io/files/case_file.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
+#include "needlesteer/io/imaging/segmentation.hpp"
+#include "needlesteer/io/imaging/volume.hpp"
 
 namespace needlesteer::ui {
 

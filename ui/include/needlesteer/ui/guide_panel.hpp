@@ -11,8 +11,8 @@
 #include <optional>
 #include <vector>
 
-#include "needlesteer/io/foam_registration.hpp"
-#include "needlesteer/io/guidance_session.hpp"
+#include "needlesteer/io/guidance/foam_registration.hpp"
+#include "needlesteer/io/guidance/guidance_session.hpp"
 
 class QCheckBox;
 class QLabel;

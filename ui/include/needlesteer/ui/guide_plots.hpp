@@ -4,7 +4,7 @@
 #include <QWidget>
 #include <vector>
 
-#include "needlesteer/io/guidance_session.hpp"
+#include "needlesteer/io/guidance/guidance_session.hpp"
 
 namespace QtCharts {
 class QChart;

@@ -4,7 +4,7 @@
 #include <QWidget>
 #include <vector>
 
-#include "needlesteer/io/image_import.hpp"
+#include "needlesteer/io/imaging/image_import.hpp"
 
 class QLabel;
 class QPushButton;

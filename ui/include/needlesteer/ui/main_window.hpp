@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "needlesteer/engine/closed_loop.hpp"
-#include "needlesteer/io/guidance_session.hpp"
+#include "needlesteer/io/guidance/guidance_session.hpp"
 
 #include "needlesteer/ui/workflow_steps.hpp"
 

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "needlesteer/engine/tet_mesh.hpp"
-#include "needlesteer/io/case_file.hpp"
-#include "needlesteer/io/meshing.hpp"
+#include "needlesteer/io/files/case_file.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
 
 class QCheckBox;
 class QComboBox;

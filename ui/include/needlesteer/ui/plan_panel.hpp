@@ -4,7 +4,7 @@
 // along it that the resliced views show; and the dry run of the closed loop.
 #include <QWidget>
 
-#include "needlesteer/io/case_file.hpp"
+#include "needlesteer/io/files/case_file.hpp"
 
 class QLabel;
 class QPushButton;

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "needlesteer/engine/closed_loop.hpp"
-#include "needlesteer/io/replay_timeline.hpp"
+#include "needlesteer/io/recording/replay_timeline.hpp"
 
 class QComboBox;
 class QDoubleSpinBox;

@@ -13,8 +13,8 @@
 #include <optional>
 #include <vector>
 
-#include "needlesteer/io/segmentation.hpp"
-#include "needlesteer/io/volume.hpp"
+#include "needlesteer/io/imaging/segmentation.hpp"
+#include "needlesteer/io/imaging/volume.hpp"
 #include "needlesteer/ui/view_sampling.hpp"
 
 namespace needlesteer::ui {

@@ -16,9 +16,9 @@
 
 #include "needlesteer/engine/result.hpp"
 #include "needlesteer/engine/robot_base_constraint.hpp"
-#include "needlesteer/io/hand_eye_calibration.hpp"
-#include "needlesteer/io/robot_link.hpp"
-#include "needlesteer/io/robot_state.hpp"
+#include "needlesteer/io/camera/hand_eye_calibration.hpp"
+#include "needlesteer/io/devices/robot_link.hpp"
+#include "needlesteer/io/devices/robot_state.hpp"
 
 class QDoubleSpinBox;
 class QGroupBox;

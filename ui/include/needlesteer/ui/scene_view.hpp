@@ -16,8 +16,8 @@
 #include <vtkSmartPointer.h>
 
 #include "needlesteer/engine/tet_mesh.hpp"
-#include "needlesteer/io/meshing.hpp"
-#include "needlesteer/io/volume.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
+#include "needlesteer/io/imaging/volume.hpp"
 
 class QVTKOpenGLNativeWidget;
 class vtkActor;

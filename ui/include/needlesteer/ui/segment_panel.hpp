@@ -4,8 +4,8 @@
 #include <QWidget>
 #include <memory>
 
-#include "needlesteer/io/case_file.hpp"
-#include "needlesteer/io/segmentation.hpp"
+#include "needlesteer/io/files/case_file.hpp"
+#include "needlesteer/io/imaging/segmentation.hpp"
 
 class QLabel;
 class QPushButton;

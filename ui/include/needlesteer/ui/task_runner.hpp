@@ -10,7 +10,7 @@
 #include <atomic>
 #include <functional>
 
-#include "needlesteer/io/image_import.hpp"
+#include "needlesteer/io/imaging/image_import.hpp"
 
 namespace needlesteer::ui {
 

@@ -4,7 +4,7 @@
 #include <QUndoCommand>
 #include <vector>
 
-#include "needlesteer/io/case_file.hpp"
+#include "needlesteer/io/files/case_file.hpp"
 
 namespace needlesteer::ui {
 

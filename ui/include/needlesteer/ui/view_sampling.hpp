@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "needlesteer/io/segmentation.hpp"
-#include "needlesteer/io/volume.hpp"
+#include "needlesteer/io/imaging/segmentation.hpp"
+#include "needlesteer/io/imaging/volume.hpp"
 
 namespace needlesteer::ui {
 

@@ -5,8 +5,8 @@
 #include <vtkSmartPointer.h>
 
 #include "needlesteer/engine/tet_mesh.hpp"
-#include "needlesteer/io/meshing.hpp"
-#include "needlesteer/io/volume.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
+#include "needlesteer/io/imaging/volume.hpp"
 
 class vtkImageData;
 class vtkMatrix4x4;

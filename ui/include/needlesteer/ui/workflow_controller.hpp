@@ -8,8 +8,8 @@
 #include <QString>
 #include <vector>
 
-#include "needlesteer/io/case_file.hpp"
-#include "needlesteer/io/image_import.hpp"
+#include "needlesteer/io/files/case_file.hpp"
+#include "needlesteer/io/imaging/image_import.hpp"
 
 namespace needlesteer::ui {
 
