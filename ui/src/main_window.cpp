@@ -1,33 +1,25 @@
 #include "needlesteer/ui/main_window.hpp"
 
 #include <QAction>
-#include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
-#include <QDir>
-#include <QFileDialog>
 #include <QFileInfo>
 #include <QGridLayout>
 #include <QKeySequence>
 #include <QLabel>
 #include <QListWidget>
-#include <QMenuBar>
-#include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
 #include <QSplitter>
 #include <QStackedWidget>
 #include <QStatusBar>
-#include <QToolBar>
 #include <QUndoStack>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
 
-#include "needlesteer/engine/version.hpp"
-#include "needlesteer/io/library_versions.hpp"
 #include "needlesteer/ui/case_document.hpp"
 #include "needlesteer/ui/import_panel.hpp"
 #include "needlesteer/ui/mesh_panel.hpp"
@@ -48,10 +40,7 @@ namespace needlesteer::ui {
 
 namespace {
 
-constexpr int kMaxRecentFiles = 8;
-constexpr double kControlPointSpacingMm = 10.0;  // along the thread, for the trajectory from it
-constexpr double kInsertToleranceMm = 3.0;       // a click this close to the path inserts a point into it
-const QColor kFoamColour(242, 201, 76);          // as the slice views' foam overlay (labelColour)
+const QColor kFoamColour(242, 201, 76);  // as the slice views' foam overlay (labelColour)
 
 std::vector<Eigen::Vector3d> toEigen(const std::vector<io::PointMm>& ps) {
   std::vector<Eigen::Vector3d> out;
@@ -260,123 +249,6 @@ void MainWindow::createPanels() {
   connect(planPanel_, &PlanPanel::dryRunRequested, this, &MainWindow::dryRun);
 }
 
-void MainWindow::createActions() {
-  openDemoAction_ = new QAction(tr("Open &demo case"), this);
-  openDemoAction_->setShortcut(QKeySequence(tr("Ctrl+D")));
-  openDemoAction_->setToolTip(tr("Open the built-in demo: the phantom of the paper's foam block, imported, segmented, "
-                                 "meshed and planned along its thread"));
-  connect(openDemoAction_, &QAction::triggered, this, [this] {
-    if (maybeSave()) openDemoCase();
-  });
-
-  openImageAction_ = new QAction(tr("Open &image…"), this);
-  openImageAction_->setShortcut(QKeySequence(tr("Ctrl+I")));
-  openImageAction_->setToolTip(tr("Import a CT: NRRD, MetaImage, NIfTI or DICOM file"));
-  connect(openImageAction_, &QAction::triggered, this, &MainWindow::openImageDialog);
-  openFolderAction_ = new QAction(tr("Open DICOM &folder…"), this);
-  openFolderAction_->setShortcut(QKeySequence(tr("Ctrl+Shift+I")));
-  openFolderAction_->setToolTip(tr("List the DICOM series of a folder"));
-  connect(openFolderAction_, &QAction::triggered, this, &MainWindow::openFolderDialog);
-  openCaseAction_ = new QAction(tr("&Open case…"), this);
-  openCaseAction_->setShortcut(QKeySequence::Open);
-  openCaseAction_->setToolTip(tr("Open a saved plan (a .nscase folder)"));
-  connect(openCaseAction_, &QAction::triggered, this, &MainWindow::openCaseDialog);
-  saveAction_ = new QAction(tr("&Save case"), this);
-  saveAction_->setShortcut(QKeySequence::Save);
-  saveAction_->setToolTip(tr("Save the plan: labels, meshes, trajectory and parameters"));
-  connect(saveAction_, &QAction::triggered, this, [this] { saveCase(); });
-  saveAsAction_ = new QAction(tr("Save case &as…"), this);
-  saveAsAction_->setShortcut(QKeySequence::SaveAs);
-  connect(saveAsAction_, &QAction::triggered, this, [this] { saveCaseAs(); });
-
-  undoAction_ = document_->undoStack()->createUndoAction(this, tr("&Undo"));
-  undoAction_->setShortcut(QKeySequence::Undo);
-  redoAction_ = document_->undoStack()->createRedoAction(this, tr("&Redo"));
-  redoAction_->setShortcut(QKeySequence::Redo);
-
-  resetCameraAction_ = new QAction(tr("&Reset camera"), this);
-  resetCameraAction_->setShortcut(QKeySequence(Qt::Key_R));
-  resetCameraAction_->setToolTip(tr("Show the whole scene"));
-  connect(resetCameraAction_, &QAction::triggered, sceneView_, &SceneView::resetCamera);
-
-  quitAction_ = new QAction(tr("&Quit"), this);
-  quitAction_->setShortcut(QKeySequence::Quit);
-  connect(quitAction_, &QAction::triggered, this, &QWidget::close);
-
-  emergencyStopAction_ = new QAction(tr("&Emergency stop"), this);
-  emergencyStopAction_->setShortcut(QKeySequence(Qt::Key_Escape));
-  emergencyStopAction_->setShortcutContext(Qt::ApplicationShortcut);
-  emergencyStopAction_->setToolTip(tr("Stop the robot and the insertion now"));
-  connect(emergencyStopAction_, &QAction::triggered, this, &MainWindow::emergencyStop);
-  addAction(emergencyStopAction_);
-  aboutAction_ = new QAction(tr("&About NeedleSteer"), this);
-  aboutAction_->setShortcut(QKeySequence::HelpContents);
-  connect(aboutAction_, &QAction::triggered, this, &MainWindow::showAbout);
-}
-
-void MainWindow::createMenusAndToolbar() {
-  QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(openDemoAction_);
-  file->addAction(openImageAction_);
-  file->addAction(openFolderAction_);
-  file->addSeparator();
-  file->addAction(openCaseAction_);
-  recentMenu_ = file->addMenu(tr("Open &recent"));
-  file->addAction(saveAction_);
-  file->addAction(saveAsAction_);
-  file->addSeparator();
-  file->addAction(quitAction_);
-  rebuildRecentMenu();
-  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-  edit->addAction(undoAction_);
-  edit->addAction(redoAction_);
-  QMenu* view = menuBar()->addMenu(tr("&View"));
-  view->addAction(resetCameraAction_);
-  QMenu* language = view->addMenu(tr("&Language"));
-  auto* group = new QActionGroup(this);
-  const QString current = QSettings().value(QStringLiteral("ui/language"), QStringLiteral("system")).toString();
-  const std::pair<QString, QString> languages[] = {
-      {QStringLiteral("system"), tr("System")}, {QStringLiteral("en"), QStringLiteral("English")}, {QStringLiteral("fr"), QStringLiteral("Français")}};
-  for (const auto& [code, name] : languages) {
-    QAction* a = language->addAction(name);
-    a->setCheckable(true);
-    a->setChecked(code == current);
-    group->addAction(a);
-    connect(a, &QAction::triggered, this, [this, code = code] { setLanguage(code); });
-  }
-  QMenu* help = menuBar()->addMenu(tr("&Help"));
-  help->addAction(aboutAction_);
-
-  QToolBar* toolbar = addToolBar(tr("Main"));
-  toolbar->setObjectName(QStringLiteral("mainToolbar"));
-  toolbar->addAction(openDemoAction_);
-  toolbar->addAction(openImageAction_);
-  toolbar->addAction(openCaseAction_);
-  toolbar->addAction(saveAction_);
-  toolbar->addSeparator();
-  toolbar->addAction(undoAction_);
-  toolbar->addAction(redoAction_);
-  toolbar->addAction(resetCameraAction_);
-  toolbar->addAction(aboutAction_);
-  // The emergency stop: its own toolbar, which cannot be hidden, moved or closed.
-  QToolBar* safety = addToolBar(tr("Safety"));
-  safety->setObjectName(QStringLiteral("safetyToolbar"));
-  safety->setMovable(false);
-  safety->setFloatable(false);
-  safety->toggleViewAction()->setVisible(false);
-  safety->toggleViewAction()->setEnabled(false);
-  emergencyStopButton_ = new QPushButton(tr("EMERGENCY STOP"), safety);
-  emergencyStopButton_->setObjectName(QStringLiteral("emergencyStop"));
-  emergencyStopButton_->setToolTip(tr("Stop the robot and the insertion now (Esc)"));
-  emergencyStopButton_->setFocusPolicy(Qt::NoFocus);
-  emergencyStopButton_->setStyleSheet(QStringLiteral(
-      "QPushButton { background: #c8102e; color: white; font-weight: bold; padding: 6px 18px; border: 2px solid #7a0a1c; "
-      "border-radius: 4px; } QPushButton:pressed { background: #8a0b20; }"));
-  connect(emergencyStopButton_, &QPushButton::clicked, emergencyStopAction_, &QAction::trigger);
-  safety->addWidget(emergencyStopButton_);
-  setContextMenuPolicy(Qt::NoContextMenu);  // no menu that could hide a toolbar
-}
-
 void MainWindow::connectDocument() {
   connect(document_, &CaseDocument::imageChanged, this, [this] {
     auto volume = document_->volume();
@@ -561,210 +433,6 @@ void MainWindow::waitForIdle() {
   } while (tasks_->busy());
 }
 
-// The demo ---------------------------------------------------------------------------------------------
-
-void MainWindow::openDemoCase() {
-  demoChain_ = true;
-  importDemoPhantom();
-}
-
-void MainWindow::continueDemo() {
-  if (!demoChain_) return;
-  if (!lastError_.isEmpty()) {
-    demoChain_ = false;
-    return;
-  }
-  if (!document_->hasSegmentation()) {
-    segmentNow();
-  } else if (!document_->hasMesh()) {
-    meshNow();
-  } else {
-    demoChain_ = false;
-    planFromThread();
-    goToStep(Step::Plan);
-    statusBar()->showMessage(tr("Demo case: foam 120 × 60 × 10 mm, thread 80 mm, 25 markers, one obstacle; "
-                                "trajectory from the thread."),
-                             10000);
-  }
-}
-
-void MainWindow::importDemoPhantom() {
-  if (!workflow_->importDemoPhantom()) statusBar()->showMessage(tr("Busy: wait for the running task or cancel it."), 5000);
-}
-
-void MainWindow::importPath(const QString& path, const QString& seriesUid) { workflow_->importPath(path, seriesUid); }
-
-void MainWindow::scanFolder(const QString& folder) { workflow_->scanFolder(folder); }
-
-void MainWindow::segmentNow() { workflow_->segment(segmentPanel_->parameters(document_->data().parameters)); }
-
-void MainWindow::previewThresholds() {
-  auto volume = document_->volume();
-  if (!volume || currentStep_ != Step::Segment) return;
-  const io::CaseParameters p = segmentPanel_->parameters(document_->data().parameters);
-  std::shared_ptr<const io::LabelImage> preview = thresholdPreview(*volume, p);
-  for (SliceView* v : slices_) v->setLabels(preview);
-}
-
-void MainWindow::meshNow() { workflow_->mesh(meshPanel_->parameters(document_->data().parameters)); }
-
-void MainWindow::planFromThread() {
-  const auto& centerline = document_->data().threadCenterline;
-  if (centerline.size() < 2) {
-    showError(tr("No thread was found in the segmentation: place the points by hand."));
-    return;
-  }
-  document_->undoStack()->push(new SetTrajectoryCommand(document_, controlPointsFromCenterline(centerline, kControlPointSpacingMm),
-                                                        io::TrajectorySource::Thread, tr("Trajectory from the thread")));
-}
-
-void MainWindow::placePoint(const Eigen::Vector3d& p) {
-  if (currentStep_ != Step::Plan || !planPanel_->placementMode()) return;
-  const io::PointMm point{p.x(), p.y(), p.z()};
-  const auto& cps = document_->data().trajectory.controlPoints;
-  const int index = insertionIndex(cps, point, kInsertToleranceMm);
-  if (index >= static_cast<int>(cps.size())) document_->undoStack()->push(new AddControlPointCommand(document_, point));
-  else document_->undoStack()->push(new InsertControlPointCommand(document_, index, point));
-  planPanel_->selectPoint(index);
-}
-
-void MainWindow::dryRun() { workflow_->dryRun(); }
-
-// Files ------------------------------------------------------------------------------------------------
-
-bool MainWindow::maybeSave() {
-  if (!document_->isDirty()) return true;
-  const auto answer = QMessageBox::question(this, tr("Save the case?"), tr("The case has changes that are not saved."),
-                                            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel,
-                                            QMessageBox::Save);
-  if (answer == QMessageBox::Cancel) return false;
-  return answer == QMessageBox::Discard || saveCase();
-}
-
-void MainWindow::openImageDialog() {
-  if (!maybeSave()) return;
-  const QString dir = QSettings().value(QStringLiteral("files/lastImageDir"), QDir::homePath()).toString();
-  const QString path = QFileDialog::getOpenFileName(this, tr("Open a CT image"), dir,
-                                                    tr("Images (*.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz *.dcm);;All files (*)"));
-  if (path.isEmpty()) return;
-  QSettings().setValue(QStringLiteral("files/lastImageDir"), QFileInfo(path).absolutePath());
-  importPath(path);
-}
-
-void MainWindow::openFolderDialog() {
-  const QString dir = QSettings().value(QStringLiteral("files/lastImageDir"), QDir::homePath()).toString();
-  const QString folder = QFileDialog::getExistingDirectory(this, tr("Open a DICOM folder"), dir);
-  if (folder.isEmpty()) return;
-  QSettings().setValue(QStringLiteral("files/lastImageDir"), folder);
-  scanFolder(folder);
-}
-
-void MainWindow::openCaseDialog() {
-  if (!maybeSave()) return;
-  const QString dir = QSettings().value(QStringLiteral("files/lastCaseDir"), QDir::homePath()).toString();
-  QString path = QFileDialog::getOpenFileName(this, tr("Open a case: choose its case.json"), dir,
-                                              tr("NeedleSteer case (case.json)"));
-  if (path.isEmpty()) return;
-  path = QFileInfo(path).absolutePath();
-  QSettings().setValue(QStringLiteral("files/lastCaseDir"), QFileInfo(path).absolutePath());
-  openCaseFrom(path);
-}
-
-bool MainWindow::saveCase() {
-  if (document_->filePath().isEmpty()) return saveCaseAs();
-  return saveCaseTo(document_->filePath());
-}
-
-bool MainWindow::saveCaseAs() {
-  const QString dir = QSettings().value(QStringLiteral("files/lastCaseDir"), QDir::homePath()).toString();
-  QString path = QFileDialog::getSaveFileName(this, tr("Save the case"), dir + QStringLiteral("/plan.nscase"),
-                                              tr("NeedleSteer case folder (*.nscase)"));
-  if (path.isEmpty()) return false;
-  if (!path.endsWith(QStringLiteral(".nscase"))) path += QStringLiteral(".nscase");
-  QSettings().setValue(QStringLiteral("files/lastCaseDir"), QFileInfo(path).absolutePath());
-  return saveCaseTo(path);
-}
-
-bool MainWindow::saveCaseTo(const QString& folder) {
-  const QString error = document_->save(folder);
-  if (!error.isEmpty()) {
-    showError(tr("The case was not saved: %1").arg(error));
-    return false;
-  }
-  clearError();
-  addRecentFile(folder);
-  statusBar()->showMessage(tr("Saved %1.").arg(folder), 6000);
-  return true;
-}
-
-bool MainWindow::openCaseFrom(const QString& folder) {
-  if (tasks_->busy()) {
-    showError(tr("Busy: wait for the running task or cancel it, then open the case."));
-    return false;
-  }
-  const QString error = document_->open(folder);
-  if (!error.isEmpty()) {
-    showError(tr("The case was not opened: %1").arg(error));
-    return false;
-  }
-  clearError();
-  addRecentFile(folder);
-  segmentPanel_->setParameters(document_->data().parameters);
-  meshPanel_->setParameters(document_->data().parameters);
-  goToStep(document_->hasMesh() ? Step::Plan : document_->hasSegmentation() ? Step::Mesh : Step::Import);
-  workflow_->loadCaseImage();
-  return true;
-}
-
-void MainWindow::addRecentFile(const QString& path) {
-  QSettings settings;
-  QStringList files = settings.value(QStringLiteral("files/recent")).toStringList();
-  const QString absolute = QFileInfo(path).absoluteFilePath();
-  files.removeAll(absolute);
-  files.prepend(absolute);
-  while (files.size() > kMaxRecentFiles) files.removeLast();
-  settings.setValue(QStringLiteral("files/recent"), files);
-  rebuildRecentMenu();
-}
-
-void MainWindow::rebuildRecentMenu() {
-  recentMenu_->clear();
-  const QStringList files = QSettings().value(QStringLiteral("files/recent")).toStringList();
-  for (int i = 0; i < files.size(); ++i) {
-    const QString path = files[i];
-    QAction* a = recentMenu_->addAction(QStringLiteral("&%1 %2").arg(i + 1).arg(QFileInfo(path).fileName()));
-    a->setToolTip(path);
-    connect(a, &QAction::triggered, this, [this, path] {
-      if (!maybeSave()) return;
-      if (QFileInfo::exists(path + QStringLiteral("/case.json"))) openCaseFrom(path);
-      else if (QFileInfo(path).isDir()) scanFolder(path);
-      else importPath(path);
-    });
-  }
-  recentMenu_->setEnabled(!files.isEmpty());
-}
-
-void MainWindow::offerRecovery() {
-  if (!CaseDocument::hasRecovery()) return;
-  const QString origin = CaseDocument::recoveryOrigin();
-  const auto answer = QMessageBox::question(
-      this, tr("Restore the unsaved case?"),
-      tr("NeedleSteer ended without saving the last case (%1). Restore it from the autosave?")
-          .arg(origin.isEmpty() ? tr("never saved") : origin),
-      QMessageBox::Yes | QMessageBox::Discard, QMessageBox::Yes);
-  if (answer == QMessageBox::Yes) {
-    if (openCaseFrom(CaseDocument::recoveryPath()))
-      statusBar()->showMessage(tr("Restored from the autosave; save it to keep it."), 10000);
-  } else {
-    CaseDocument::discardRecovery();
-  }
-}
-
-void MainWindow::setLanguage(const QString& code) {
-  QSettings().setValue(QStringLiteral("ui/language"), code);
-  statusBar()->showMessage(tr("The language changes when NeedleSteer starts again."), 8000);
-}
-
 void MainWindow::closeEvent(QCloseEvent* event) {
   if (!maybeSave()) {
     event->ignore();
@@ -777,20 +445,5 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   QSettings().setValue(QStringLiteral("window/geometry"), saveGeometry());
   event->accept();
 }
-
-QString MainWindow::aboutText() {
-  QString libs;
-  for (const auto& lib : io::libraryVersions()) {
-    libs += QStringLiteral("<li>%1 %2</li>").arg(QString::fromStdString(lib.name), QString::fromStdString(lib.version));
-  }
-  return tr("<h3>NeedleSteer %1</h3>"
-            "<p>Planning and guidance of robotic flexible-needle insertion into deformable structures, "
-            "driven by an inverse finite-element simulation.</p>"
-            "<p>Licensed under the GNU General Public License, version 3 or later.</p>"
-            "<p>Built with:</p><ul>%2</ul>")
-      .arg(QString::fromUtf8(engine::version().data(), static_cast<int>(engine::version().size())), libs);
-}
-
-void MainWindow::showAbout() { QMessageBox::about(this, tr("About NeedleSteer"), aboutText()); }
 
 }  // namespace needlesteer::ui
