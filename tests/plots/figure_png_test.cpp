@@ -23,15 +23,27 @@ bool closeTo(QRgb p, Rgb c, int tolerance = 60) {
   return std::abs(qRed(p) - c.r) + std::abs(qGreen(p) - c.g) + std::abs(qBlue(p) - c.b) <= tolerance;
 }
 
-// Some pixel within `radius` of `at` is close to `c`.
-bool near(const QImage& im, QPointF at, int radius, Rgb c) {
+// A thin grey line (the references and the foam's outline, 1 pixel of 127 grey): antialiased across two
+// rows it is 191 grey in each, while the grid is lighter than 230 and the text darker than 90.
+bool greyLine(QRgb p) {
+  return std::abs(qRed(p) - qGreen(p)) < 10 && std::abs(qGreen(p) - qBlue(p)) < 10 && qRed(p) > 90 && qRed(p) < 215;
+}
+
+// Some pixel within `radius` of `at` satisfies `pred`.
+template <typename Pred>
+bool nearWhere(const QImage& im, QPointF at, int radius, Pred pred) {
   const int cx = static_cast<int>(std::lround(at.x())), cy = static_cast<int>(std::lround(at.y()));
   for (int dy = -radius; dy <= radius; ++dy)
     for (int dx = -radius; dx <= radius; ++dx) {
       const int x = cx + dx, y = cy + dy;
-      if (x >= 0 && y >= 0 && x < im.width() && y < im.height() && closeTo(im.pixel(x, y), c)) return true;
+      if (x >= 0 && y >= 0 && x < im.width() && y < im.height() && pred(im.pixel(x, y))) return true;
     }
   return false;
+}
+
+// Some pixel within `radius` of `at` is close to `c`.
+bool near(const QImage& im, QPointF at, int radius, Rgb c) {
+  return nearWhere(im, at, radius, [c](QRgb p) { return closeTo(p, c); });
 }
 
 // The share of the pixels on a circle of radius r around `at` that are close to `c`.
@@ -51,7 +63,7 @@ double ringShare(const QImage& im, QPointF at, double r, Rgb c) {
   return static_cast<double>(hits) / n;
 }
 
-constexpr Rgb kBlue{0, 0, 255}, kBlack{0, 0, 0}, kPurple{148, 103, 189}, kGray{127, 127, 127};
+constexpr Rgb kBlue{0, 0, 255}, kBlack{0, 0, 0}, kPurple{148, 103, 189};
 
 Figure lineFigure(std::vector<double> y) {
   Figure f;
@@ -196,7 +208,8 @@ TEST(ClosedLoopFigures, TheFiguresHoldTheSamplesInMillimetres) {
   auto im = renderFigure(e);
   ASSERT_TRUE(im.ok()) << im.error();
   const PanelPlacement& pl = im->panels[0];
-  for (double depth : {12.0, 25.0, 38.0}) EXPECT_TRUE(near(im->image, pl.pixel(depth, 0.75), 2, kGray)) << depth;
+  for (double depth : {12.0, 25.0, 38.0}) EXPECT_TRUE(nearWhere(im->image, pl.pixel(depth, 0.75), 2, greyLine)) << depth;
+  EXPECT_FALSE(nearWhere(im->image, pl.pixel(25.0, 0.68), 2, greyLine));
   EXPECT_TRUE(near(im->image, pl.pixel(30.0, 0.6), 2, Rgb{31, 119, 180}));
 
   engine::Scenario sc = engine::paperScenario();
@@ -224,8 +237,9 @@ TEST(ClosedLoopFigures, TheFiguresHoldTheSamplesInMillimetres) {
   auto pim = renderFigure(paths);
   ASSERT_TRUE(pim.ok()) << pim.error();
   // The foam's outline: its corner (0, 0) mm in the top view, (120, 10) mm in the front view.
-  EXPECT_TRUE(near(pim->image, pim->panels[0].pixel(0.0, 0.0), 2, kGray));
-  EXPECT_TRUE(near(pim->image, pim->panels[1].pixel(120.0, 10.0), 2, kGray));
+  EXPECT_TRUE(nearWhere(pim->image, pim->panels[0].pixel(0.0, 0.0), 2, greyLine));
+  EXPECT_TRUE(nearWhere(pim->image, pim->panels[1].pixel(120.0, 10.0), 2, greyLine));
+  EXPECT_FALSE(nearWhere(pim->image, pim->panels[1].pixel(90.0, 7.0), 2, greyLine));
 }
 
 TEST(ClosedLoopFigures, TheSweepRingsStuckRunsInBlackAndFailedOnesInPurple) {

@@ -31,7 +31,8 @@ using needlesteer::ui::ResimulationParameters;
 
 namespace {
 
-const QString kData = QFileInfo(QStringLiteral(__FILE__)).absolutePath() + QStringLiteral("/../data/recordings/");
+// The data folder by the path CMake gives (__FILE__ may be relative, as ccache's base_dir makes it).
+const QString kData = QStringLiteral(NEEDLESTEER_TEST_DATA_DIR "/recordings/");
 
 QString outputDir() {
   QDir().mkpath(QStringLiteral(NEEDLESTEER_TEST_OUTPUT_DIR));

@@ -149,7 +149,7 @@ Figure pathsFigure(const PathsPlotData& d) {
   front.title = "Front view (x-z)";
   front.xLabel = "x [mm]";
   front.yLabel = "z [mm]";
-  top.pad = front.pad = 0.02;  // the foam's outline clear of the frame
+  top.xPad = top.yPad = front.xPad = front.yPad = 0.02;  // the foam's outline clear of the frame
   addViewSeries(top, d, 1);
   addViewSeries(front, d, 2);
   f.panels = {std::move(top), std::move(front)};
@@ -165,6 +165,7 @@ Figure sweepFigure(const std::string& param, const std::vector<SweepPoint>& poin
   p.xLabel = sweepAxisLabel(param, scale);
   p.yLabel = "tip error [mm]";
   p.title = "Sensitivity to the controller's " + param + " (plant tip error)";
+  p.xPad = 0.04;  // the rings around the first and last values inside the plot area
   PlotSeries mean{"mean error", {}, {}, kBlue, SeriesStyle::linePoints, 2};
   PlotSeries max{"max error", {}, {}, kRed, SeriesStyle::linePoints, 2};
   PlotSeries stuck{"stuck", {}, {}, kBlack, SeriesStyle::rings, 2};

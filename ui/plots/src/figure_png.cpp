@@ -151,8 +151,8 @@ QChart* makeChart(const PlotPanel& p) {
   y->setLabelFormat("%g");
   chart->addAxis(x, Qt::AlignBottom);
   chart->addAxis(y, Qt::AlignLeft);
-  setAxisRange(x, p.xRange, dataRange(p, 0), p.pad);
-  setAxisRange(y, p.yRange, dataRange(p, 1), p.pad);
+  setAxisRange(x, p.xRange, dataRange(p, 0), p.xPad);
+  setAxisRange(y, p.yRange, dataRange(p, 1), p.yPad);
   bool anyLabel = false;
   for (const auto& s : p.series) {
     bool first = true;

@@ -29,7 +29,8 @@ struct PlotPanel {
   std::string xLabel, yLabel;  // with units, e.g. "depth [mm]"
   std::vector<PlotSeries> series;
   std::optional<std::array<double, 2>> xRange, yRange;  // data ranges to use instead of the series'
-  double pad = 0.0;  // fraction of each range added on both sides (room for lines on the data's edge)
+  // Fractions of the x and y ranges added on both sides (room for lines and rings on the data's edge).
+  double xPad = 0.0, yPad = 0.0;
 };
 
 struct Figure {

@@ -1,7 +1,7 @@
 #pragma once
 // A Figure (figure.hpp) rendered offscreen with QtCharts into an image or a PNG file. Each panel is one
 // QChart in its share of the height (panel k of n from row k·height/n); its axes run over the finite data
-// (or the panel's fixed range), widened by `pad` times the span on each side, rounded by QtCharts to nice
+// (or the panel's fixed range), widened by `xPad`, `yPad` times the span on each side, rounded by QtCharts to nice
 // numbers. Needs no display: without a QApplication (the command line) one is made on the offscreen
 // platform, on the calling thread, which must be the process's main thread.
 #include <QImage>
