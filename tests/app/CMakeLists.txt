@@ -50,6 +50,28 @@ add_test(NAME cli.phantom.nrrd_only
   COMMAND ${_cli} phantom --out ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_nrrd --format nrrd --no-obstacle --json)
 set_tests_properties(cli.phantom.nrrd_only PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "\"dicom\": \"\".*\"nrrd\": \"[^\"]*phantom.nrrd\".*\"obstacle\": false")
+# Another set-up (issue 16): foam size, marker grid, pose and spacing on the command line, echoed in its JSON.
+add_test(NAME cli.phantom.geometry COMMAND ${_cli} phantom --out ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_geometry
+  --format nrrd --size 60x30x8 --markers 3x3 --pose 10,0,5 --spacing 1 --json)
+set_tests_properties(cli.phantom.geometry PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
+  "\"foam_mm\": \\[[ \n]*60(\\.0)?,[ \n]*30(\\.0)?,[ \n]*8(\\.0)?[ \n]*\\].*\"marker_grid\": \\[[ \n]*3,[ \n]*3[ \n]*\\].*\"markers\": 9.*\"pose_deg\": \\[[ \n]*10(\\.0)?,[ \n]*0(\\.0)?,[ \n]*5(\\.0)?[ \n]*\\].*\"spacing_mm\": \\[[ \n]*1(\\.0)?,")
+# NAME|ARGS|EXPECTED: wrong geometry exits 2 naming the option and what it accepts, before making anything.
+foreach(_case "size_form|--size;100x50|--size needs LxWxH"
+              "size_range|--size;500x50x15|--size LxWxH: the foam's length must be 5 … 400 mm, got 500"
+              "markers_few|--markers;1x2|--markers COLSxROWS: .*3 … 100 markers"
+              "markers_close|--size;40x30x10;--markers;10x2|--markers COLSxROWS: 10 columns .*at least 4 mm"
+              "thread_deep|--thread;118,10|--thread DEPTH,OFFSET: the thread's depth must be 1 … 115 mm"
+              "pose_range|--pose;0,200,0|--pose RX,RY,RZ: the pose's ry must be -180 … 180 degrees"
+              "spacing_range|--spacing;0.05|--spacing MM: the voxel size must be 0.1 … 2 mm"
+              "too_many_voxels|--size;400x400x400;--spacing;0.1|--size/--spacing: the image would be .* million voxels")
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _name)
+  list(GET _parts -1 _expect)
+  list(SUBLIST _parts 1 -1 _args)
+  list(POP_BACK _args)
+  needlesteer_cli_exit_test(cli.phantom.exit2.${_name} 2 "phantom;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_bad;${_args}")
+  set_tests_properties(cli.phantom.exit2.${_name} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${_expect}")
+endforeach()
 add_test(NAME cli.import.phantom_nrrd COMMAND ${_cli} import ${_phantom_dir}/phantom.nrrd --json)
 set_tests_properties(cli.import.phantom_nrrd PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
   PASS_REGULAR_EXPRESSION "\"format\": \"NRRD\".*\"origin_mm\": \\[[ \n]*-4.75,.*\"size\": \\[[ \n]*260,[ \n]*140,[ \n]*40.*\"warnings\": \\[\\]")
