@@ -293,6 +293,10 @@
         <translation>Reprendre</translation>
     </message>
     <message>
+        <source>Cannot simulate this case: %1</source>
+        <translation>Impossible de simuler ce cas : %1</translation>
+    </message>
+    <message>
         <source>Plan a path first (Plan step).</source>
         <translation>Planifiez d&apos;abord un trajet (étape Planifier).</translation>
     </message>
@@ -1737,8 +1741,12 @@
         <translation>Impossible de démarrer le robot simulé : %1</translation>
     </message>
     <message>
-        <source>Simulated robot on 127.0.0.1: connect, initialise and start it as a real one</source>
-        <translation>Robot simulé sur 127.0.0.1 : connectez-le, initialisez-le et démarrez-le comme un vrai robot</translation>
+        <source>Simulated robot on 127.0.0.1, in the case&apos;s foam: connect, initialise and start it as a real one</source>
+        <translation>Robot simulé sur 127.0.0.1, dans la mousse du cas : connectez-le, initialisez-le et démarrez-le comme un vrai robot</translation>
+    </message>
+    <message>
+        <source>Simulated robot on 127.0.0.1, in the paper&apos;s foam (no case): connect, initialise and start it as a real one</source>
+        <translation>Robot simulé sur 127.0.0.1, dans la mousse de l&apos;article (aucun cas) : connectez-le, initialisez-le et démarrez-le comme un vrai robot</translation>
     </message>
     <message>
         <source>port </source>

@@ -4,7 +4,6 @@
 
 #include "command.hpp"
 #include "needlesteer/engine/forward_benchmark.hpp"
-#include "needlesteer/io/files/scenario_file.hpp"
 
 namespace needlesteer::cli {
 
@@ -42,7 +41,7 @@ void printTable(const engine::ForwardBenchmarkResult& r) {
               1000.0 / r.total.median);
 }
 
-// bench --scenario: the closed loop on one scenario, once per Jacobian space, side by side.
+// bench --scenario / --case: the closed loop on one scenario (or a case's), once per Jacobian space, side by side.
 int runScenarioBench(const ParsedArgs& args) {
   int commands = 150;
   const std::string text = args.value("commands").value_or("150");
@@ -57,11 +56,12 @@ int runScenarioBench(const ParsedArgs& args) {
     std::cerr << "needlesteer-cli bench: --commands must be a positive integer, got '" << text << "'\n";
     return kExitUsage;
   }
-  auto scenario = io::loadScenario(*args.value("scenario"));
-  if (!scenario) {
-    std::cerr << "needlesteer-cli bench: " << scenario.error() << '\n';
+  auto loaded = loadCommandScenario(args);
+  if (!loaded) {
+    std::cerr << "needlesteer-cli bench: " << loaded.error() << '\n';
     return kExitFailure;
   }
+  engine::Scenario* scenario = &loaded->scenario;
   scenario->maxCommands = commands;
   auto constraint = engine::runClosedLoop(*scenario, engine::JacobianSpace::constraint);
   if (!constraint) {
@@ -76,7 +76,7 @@ int runScenarioBench(const ParsedArgs& args) {
   const auto& r = *constraint;
   const double speedup = motion->commandsPerSecond > 0 ? r.commandsPerSecond / motion->commandsPerSecond : 0.0;
   if (args.has("json")) {
-    const nlohmann::json out = {
+    nlohmann::json out = {
         {"scenario", scenario->name},
         {"commands", r.commands},
         {"status", r.status},
@@ -87,9 +87,22 @@ int runScenarioBench(const ParsedArgs& args) {
         {"motion_space_phase_ms",
          {{"fm", motion->fm}, {"cd", motion->cd}, {"cc", motion->cc}, {"sc", motion->sc}, {"total", motion->total}}},
         {"constraint_space_speedup", speedup}};
+    if (loaded->fromCase) {
+      out["case"] = loaded->fromCase->path;
+      out["model"] = {{"tets", loaded->fromCase->tets},
+                      {"nodes", loaded->fromCase->nodes},
+                      {"markers", loaded->fromCase->markers},
+                      {"supports", loaded->fromCase->supports}};
+    }
     std::cout << out.dump(2) << '\n';
   } else {
-    std::printf("closed loop, scenario %s, up to %d commands\n", scenario->name.c_str(), commands);
+    if (loaded->fromCase) {
+      std::printf("closed loop, case %s (%d tetrahedra on %d nodes, %d markers), up to %d commands\n",
+                  loaded->fromCase->path.c_str(), loaded->fromCase->tets, loaded->fromCase->nodes,
+                  loaded->fromCase->markers, commands);
+    } else {
+      std::printf("closed loop, scenario %s, up to %d commands\n", scenario->name.c_str(), commands);
+    }
     std::printf("  constraint space: %d commands (%s), %.0f commands/s, median ms: FM %.3f CD %.3f CC %.3f SC %.3f "
                 "total %.3f\n",
                 r.commands, r.status.c_str(), r.commandsPerSecond, r.fm, r.cd, r.cc, r.sc, r.total);
@@ -113,18 +126,24 @@ Command benchCommand() {
                {"scenario", true, false,
                 "instead: the closed loop on 'paper' or a scenario file, constraint- against motion-space Jacobian",
                 "NAME|FILE"},
-               {"commands", true, false, "with --scenario: commands per run (default 150)", "N"},
+               {"case", true, false,
+                "instead: the same closed-loop benchmark on a planned case's own model (needlesteer-cli plan)", "CASE"},
+               {"commands", true, false, "with --scenario or --case: commands per run (default 150)", "N"},
                {"json", false, false, "print one JSON object"}};
   c.run = [](const ParsedArgs& args) {
-    if (args.has("scenario")) {
+    if (args.has("scenario") && args.has("case")) {
+      std::cerr << "needlesteer-cli bench: --case and --scenario exclude each other\n";
+      return kExitUsage;
+    }
+    if (args.has("scenario") || args.has("case")) {
       if (args.has("mode") || args.has("steps")) {
-        std::cerr << "needlesteer-cli bench: --scenario does not take --mode or --steps (use --commands)\n";
+        std::cerr << "needlesteer-cli bench: --scenario and --case do not take --mode or --steps (use --commands)\n";
         return kExitUsage;
       }
       return runScenarioBench(args);
     }
     if (args.has("commands")) {
-      std::cerr << "needlesteer-cli bench: --commands needs --scenario\n";
+      std::cerr << "needlesteer-cli bench: --commands needs --scenario or --case\n";
       return kExitUsage;
     }
     const std::string mode = args.value("mode").value_or("both");

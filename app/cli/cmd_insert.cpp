@@ -1,4 +1,5 @@
-// needlesteer-cli insert: the closed loop of the paper's Fig. 11 (engine/closed_loop.hpp) on a scenario.
+// needlesteer-cli insert: the closed loop of the paper's Fig. 11 (engine/closed_loop.hpp) on a scenario or
+// on a planned case (its own model: io/files/case_scenario.hpp).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +9,8 @@
 #include "command.hpp"
 #include "needlesteer/ui/plots/closed_loop_figures.hpp"
 #include "needlesteer/ui/plots/figure_png.hpp"
+#include "needlesteer/io/files/case_file.hpp"
+#include "needlesteer/io/files/case_scenario.hpp"
 #include "needlesteer/io/files/scenario_file.hpp"
 
 namespace needlesteer::cli {
@@ -38,6 +41,16 @@ nlohmann::json metrics(const engine::ClosedLoopReport& r, const engine::Scenario
                           {"mu_n", s.controller.muN}, {"d_n", s.controller.dN}, {"needle_E", s.controller.needleE}}}};
 }
 
+// The report of a run on a case names the case and the size of its model.
+void addCase(nlohmann::json& j, const CommandScenario& s) {
+  if (!s.fromCase) return;
+  j["case"] = s.fromCase->path;
+  j["model"] = {{"tets", s.fromCase->tets},
+                {"nodes", s.fromCase->nodes},
+                {"markers", s.fromCase->markers},
+                {"supports", s.fromCase->supports}};
+}
+
 bool writeTimeSeries(const engine::ClosedLoopReport& r, const std::filesystem::path& file) {
   std::ofstream out(file);
   if (!out) return false;
@@ -57,11 +70,40 @@ bool writeTimeSeries(const engine::ClosedLoopReport& r, const std::filesystem::p
 
 }  // namespace
 
+engine::Result<CommandScenario> loadCommandScenario(const ParsedArgs& args) {
+  CommandScenario out;
+  if (const auto path = args.value("case")) {
+    auto c = io::openCase(*path);
+    if (!c) return engine::makeError(c.error());
+    auto s = io::caseScenario(*c);
+    if (!s) return engine::makeError(*path + ": " + s.error());
+    out.scenario = std::move(s).value();
+    CommandScenario::CaseModelCounts counts;
+    counts.path = *path;
+    if (const auto& g = out.scenario.plant.geometry) {
+      counts.tets = g->mesh.tetCount();
+      counts.nodes = g->mesh.nodeCount();
+      counts.markers = static_cast<int>(g->markers.size());
+      counts.supports = static_cast<int>(g->supports.size());
+    }
+    out.fromCase = counts;
+    return out;
+  }
+  auto s = io::loadScenario(args.value("scenario").value_or("paper"));
+  if (!s) return engine::makeError(s.error());
+  out.scenario = std::move(s).value();
+  return out;
+}
+
 Command insertCommand() {
   Command c;
   c.name = "insert";
   c.summary = "closed-loop insertion (paper Fig. 11): the inverse controller drives an independent plant simulation";
-  c.options = {{"scenario", true, false, "'paper' (built in) or a scenario file (docs/scenario-format.md)", "NAME|FILE"},
+  c.options = {{"scenario", true, false, "'paper' (built in, the default) or a scenario file (docs/scenario-format.md)", "NAME|FILE"},
+               {"case", true, false,
+                "instead of --scenario: a planned case (needlesteer-cli plan, or the GUI's), run on its own mesh, "
+                "supports, markers, needle and trajectory",
+                "CASE"},
                {"plant", true, true, "set a plant parameter, e.g. tissue.E=1300", "KEY=VALUE"},
                {"controller", true, true, "set a controller parameter, e.g. tissue.E=1040", "KEY=VALUE"},
                {"set", true, true, "set a scenario key, e.g. loop.mode=threaded, max_commands=500 (model keys apply to both)", "KEY=VALUE"},
@@ -69,12 +111,11 @@ Command insertCommand() {
                {"out", true, false, "folder for report.json, timeseries.csv, error_depth.png and paths.png (created if needed)", "DIR"},
                {"json", false, false, "print one JSON object"}};
   c.run = [](const ParsedArgs& args) {
-    const std::string name = args.value("scenario").value_or("paper");
-    auto scenario = io::loadScenario(name);
-    if (!scenario) {
-      std::cerr << "needlesteer-cli: insert: " << scenario.error() << '\n';
-      return kExitFailure;
-    }
+    if (args.has("case") && args.has("scenario")) return usageError("insert", "--case and --scenario exclude each other");
+    if (args.has("case") && args.value("case")->empty()) return usageError("insert", "--case needs a case folder");
+    auto loaded = loadCommandScenario(args);
+    if (!loaded) return commandFailure("insert", loaded.error());
+    engine::Scenario* scenario = &loaded->scenario;
     // --set takes the scenario's keys as they are; --plant and --controller one simulation's.
     for (const auto& [option, prefix] : {std::pair{"set", ""}, {"plant", "plant."}, {"controller", "controller."}}) {
       for (const auto& kv : args.values(option)) {
@@ -94,7 +135,8 @@ Command insertCommand() {
       std::cerr << "needlesteer-cli: insert: " << r.error() << '\n';
       return kExitFailure;
     }
-    const nlohmann::json m = metrics(*r, *scenario);
+    nlohmann::json m = metrics(*r, *scenario);
+    addCase(m, *loaded);
     if (out && !out->empty()) {
       std::error_code ec;
       std::filesystem::create_directories(*out, ec);
@@ -120,8 +162,15 @@ Command insertCommand() {
     if (args.has("json")) {
       std::cout << m.dump(2) << '\n';
     } else {
-      std::printf("scenario %s: %s after %d commands (%s)\n", scenario->name.c_str(), r->status.c_str(), r->commands,
-                  r->message.c_str());
+      if (loaded->fromCase) {
+        const auto& k = *loaded->fromCase;
+        std::printf("case %s (%d tetrahedra on %d nodes, %d markers, %d supports): %s after %d commands (%s)\n",
+                    k.path.c_str(), k.tets, k.nodes, k.markers, k.supports, r->status.c_str(), r->commands,
+                    r->message.c_str());
+      } else {
+        std::printf("scenario %s: %s after %d commands (%s)\n", scenario->name.c_str(), r->status.c_str(), r->commands,
+                    r->message.c_str());
+      }
       std::printf("  tip error in the plant: mean %.3f mm, max %.3f mm; depth %.2f mm\n", r->meanError * 1e3,
                   r->maxError * 1e3, r->finalDepth * 1e3);
       std::printf("  shaft error: mean %.3f mm, max %.3f mm (%d nodes)\n", r->shaftMeanError * 1e3,

@@ -1,10 +1,13 @@
 #pragma once
 // One needlesteer-cli subcommand: its name, help, options and the function that runs it.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "arg_parser.hpp"
+#include "needlesteer/engine/closed_loop.hpp"
+#include "needlesteer/engine/result.hpp"
 
 namespace needlesteer::cli {
 
@@ -29,6 +32,19 @@ struct Command {
 int usageError(const std::string& command, const std::string& message);
 int commandFailure(const std::string& command, const std::string& message);
 
+// The scenario that insert and bench run: --case CASE (a planned case: io::openCase, then io::caseScenario)
+// or --scenario NAME|FILE ('paper' or a scenario file; 'paper' when neither is given). The caller refuses
+// both at once. For a case, `fromCase` holds its path and its model's counts.
+struct CommandScenario {
+  engine::Scenario scenario;
+  struct CaseModelCounts {
+    std::string path;
+    int tets = 0, nodes = 0, markers = 0, supports = 0;
+  };
+  std::optional<CaseModelCounts> fromCase;
+};
+engine::Result<CommandScenario> loadCommandScenario(const ParsedArgs& args);
+
 // Every subcommand, in the order `--help` lists them. Each is defined in its own cmd_*.cpp.
 std::vector<Command> allCommands();
 
@@ -39,6 +55,7 @@ Command importCommand();
 Command phantomCommand();
 Command segmentCommand();
 Command meshCommand();
+Command planCommand();
 Command benchCommand();
 Command insertCommand();
 Command sweepCommand();

@@ -16,7 +16,7 @@ int commandFailure(const std::string& command, const std::string& message) {
 
 std::vector<Command> allCommands() {
   return {versionCommand(), demoCommand(),    solveCommand(), importCommand(),
-          phantomCommand(), segmentCommand(), meshCommand(),
+          phantomCommand(), segmentCommand(), meshCommand(),    planCommand(),
           benchCommand(),   insertCommand(),  sweepCommand(),
           replayCommand(),  calibrateCameraCommand(), robotSimCommand()};
 }

@@ -259,10 +259,15 @@ Status validate(const Scenario& s) {
 }
 
 SceneDescription sceneDescription(const ModelParameters& m) {
-  PaperSceneOptions o;
-  o.cells = m.cells;
-  SceneDescription d = paperSceneDescription(o);
-  d.materials = {{m.tissueE, m.tissueNu}};
+  SceneDescription d;
+  if (m.geometry) {
+    d = geometryScene(*m.geometry);
+  } else {
+    PaperSceneOptions o;
+    o.cells = m.cells;
+    d = paperSceneDescription(o);
+  }
+  d.materials.assign(std::max<std::size_t>(d.materials.size(), 1), ElasticMaterial{m.tissueE, m.tissueNu});
   d.needle.youngModulus = m.needleE;
   d.insertion.axialResistance = m.muN;
   d.insertion.spacing = m.dN;

@@ -20,6 +20,12 @@ void ObservationConstraints::bind(const Eigen::Matrix3Xd& tissue, double maxDist
   }
 }
 
+void ObservationConstraints::bindByName() {
+  binding_.assign(points_.size(), -1);
+  for (size_t i = 0; i < points_.size() && i < observations_.size(); ++i)
+    if (observations_[i].allFinite()) binding_[i] = static_cast<int>(i);
+}
+
 void ObservationConstraints::define(ConstraintRows& rows, const Eigen::Matrix3Xd& tissue,
                                     const Eigen::VectorXd& tissueFree) const {
   for (size_t i = 0; i < points_.size() && i < binding_.size(); ++i) {

@@ -38,6 +38,7 @@ Result<Scene> Scene::create(SceneDescription d) {
   s.base_.setTarget(d.needleBase);
   s.statePose_ = d.needleBase;
   s.bindDistance_ = d.observationBindDistance;
+  s.pairing_ = d.markerPairing;
   s.stepLength_ = d.stepLength;
   s.maxStepMove_ = d.maxStepMove;
   s.tissue_->setMode(d.tissueSolver);
@@ -58,7 +59,11 @@ void Scene::buildConstraintJacobian() {
   const ConstraintContext ctx = context();
   baseRow_ = base_.define(rows_, ctx);
   insertion_->define(rows_, ctx);
-  observations_->bind(tissue_->positions(), bindDistance_);
+  if (pairing_ == SceneDescription::MarkerPairing::byName) {
+    observations_->bindByName();
+  } else {
+    observations_->bind(tissue_->positions(), bindDistance_);
+  }
   observationRow_ = rows_.rows();
   observations_->define(rows_, tissue_->positions(), tissueFree_);
 }

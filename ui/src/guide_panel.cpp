@@ -87,6 +87,13 @@ void GuidePanel::setScenario(const engine::Scenario& scenario, const QString& ca
   caseName_ = caseName;
   caseJson_ = caseJson;
   hasScenario_ = scenario.trajectory.size() >= 2;
+  scenarioError_.clear();
+  refresh();
+}
+
+void GuidePanel::setScenarioError(const QString& why) {
+  hasScenario_ = false;
+  scenarioError_ = why;
   refresh();
 }
 
@@ -242,7 +249,9 @@ void GuidePanel::refresh() {
   realFoam_->setEnabled(!running);
   registerFoam_->setEnabled(hasScenario_ && !running);
   pause_->setText(session_ && session_->state() == io::GuidanceState::paused ? tr("Resume") : tr("Pause"));
-  if (!hasScenario_) {
+  if (!hasScenario_ && !scenarioError_.isEmpty()) {
+    status_->setText(tr("Cannot simulate this case: %1").arg(scenarioError_));
+  } else if (!hasScenario_) {
     status_->setText(tr("Plan a path first (Plan step)."));
   } else if (!session_) {
     status_->setText(tr("Ready: press Start."));

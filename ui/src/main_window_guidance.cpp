@@ -182,7 +182,13 @@ void MainWindow::arrangeViews(Step step) {
   if (step == Step::Guide) {
     guidePanel_->setRobotLink(robotPanel_->link());
     const io::Case& c = document_->data();
-    guidePanel_->setScenario(io::caseScenario(c), QString::fromStdString(c.name));
+    if (auto scenario = io::caseScenario(c)) {
+      guidePanel_->setScenario(*scenario, QString::fromStdString(c.name));
+      robotPanel_->setSimulatedPlant(scenario->plant);
+    } else {
+      guidePanel_->setScenarioError(QString::fromStdString(scenario.error()));
+      robotPanel_->setSimulatedPlant(std::nullopt);
+    }
   }
 }
 
@@ -194,8 +200,8 @@ void MainWindow::updateTrackingCheck() {
     return;
   }
   guidePanel_->setTrackingCheck([tracker] { return !tracker->health().stale; });
-  // The real foam's markers, in the order of the model's (M0, M1, … as the tracker names them).
-  const std::size_t count = engine::sceneDescription(engine::paperScenario().controller).markers.size();
+  // The real foam's markers, in the order of the model's (M0, M1, … as the tracker names them): the case's.
+  const std::size_t count = document_->data().markers.size();
   guidePanel_->setMarkerSource(io::tissueMarkerSource(tracker, count));
 }
 
@@ -210,11 +216,12 @@ void MainWindow::showGuidanceFrame(const io::GuidanceFrame& f) {
 void MainWindow::showReplayState(const std::vector<Eigen::Vector3d>& needle, const Eigen::Matrix3Xd& displacements,
                                  const engine::Scenario& scenario) {
   const auto& plant = scenario.plant;
-  if (!replayStress_ || replayStress_->cells != plant.cells || replayStress_->e != plant.tissueE ||
-      replayStress_->nu != plant.tissueNu) {
+  if (!replayStress_ || replayStress_->cells != plant.cells || replayStress_->geometry != plant.geometry ||
+      replayStress_->e != plant.tissueE || replayStress_->nu != plant.tissueNu) {
     replayStress_ = std::make_unique<ReplayStress>();
     const engine::SceneDescription d = engine::sceneDescription(plant);
     replayStress_->cells = plant.cells;
+    replayStress_->geometry = plant.geometry;
     replayStress_->e = plant.tissueE;
     replayStress_->nu = plant.tissueNu;
     replayStress_->mesh = d.mesh;

@@ -56,7 +56,8 @@ bool RobotPanel::useSimulatedRobot() {
     return false;
   }
   io::RobotSimOptions sim;
-  sim.plant = engine::paperScenario().plant;  // its frame is the plant's; it starts at the needle base
+  // Its frame is the plant's; it starts at the needle base.
+  sim.plant = simulatedPlant_ ? *simulatedPlant_ : engine::paperScenario().plant;
   // Four markers on its needle holder, seen by its tracker (for the hand–eye calibration).
   if (holderMarkers_->text().trimmed().isEmpty()) holderMarkers_->setText(QStringLiteral("30,0,0; 0,30,0; 0,0,30; -20,-20,10"));
   if (const auto markers = holderMarkers()) sim.holderMarkers = *markers;
@@ -67,7 +68,8 @@ bool RobotPanel::useSimulatedRobot() {
     return false;
   }
   if (!setLink(std::move(link).value())) return false;
-  log(tr("Simulated robot on 127.0.0.1: connect, initialise and start it as a real one"));
+  log(simulatedPlant_ ? tr("Simulated robot on 127.0.0.1, in the case's foam: connect, initialise and start it as a real one")
+                     : tr("Simulated robot on 127.0.0.1, in the paper's foam (no case): connect, initialise and start it as a real one"));
   return true;
 }
 

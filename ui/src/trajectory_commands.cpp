@@ -84,26 +84,6 @@ SetTrajectoryCommand::SetTrajectoryCommand(CaseDocument* document, std::vector<i
                                            io::TrajectorySource source, const QString& text)
     : TrajectoryCommand(document, std::move(points), source, text) {}
 
-std::vector<io::PointMm> controlPointsFromCenterline(const std::vector<io::PointMm>& c, double spacingMm) {
-  if (c.size() < 2) return c;
-  std::vector<double> arc{0.0};
-  for (size_t i = 1; i < c.size(); ++i)
-    arc.push_back(arc.back() + std::hypot(c[i][0] - c[i - 1][0], c[i][1] - c[i - 1][1], c[i][2] - c[i - 1][2]));
-  const double length = arc.back();
-  const int segments = std::max(1, static_cast<int>(std::lround(length / std::max(spacingMm, 1e-3))));
-  std::vector<io::PointMm> out{c.front()};
-  // The centerline point nearest to each equally spaced arc length (not interpolated: they lie on it).
-  size_t j = 0;
-  for (int s = 1; s < segments; ++s) {
-    const double target = length * s / segments;
-    while (j + 1 < arc.size() && arc[j + 1] < target) ++j;
-    const size_t k = (j + 1 < arc.size() && arc[j + 1] - target < target - arc[j]) ? j + 1 : j;
-    if (c[k] != out.back()) out.push_back(c[k]);
-  }
-  if (c.back() != out.back()) out.push_back(c.back());
-  return out;
-}
-
 int insertionIndex(const std::vector<io::PointMm>& cps, const io::PointMm& p, double toleranceMm) {
   int best = static_cast<int>(cps.size());
   double bestDistance = toleranceMm;

@@ -242,7 +242,12 @@ void WorkflowController::mesh(const io::CaseParameters& parameters) {
 void WorkflowController::dryRun() {
   const io::Case& c = document_->data();
   if (c.trajectory.curve.size() < 2) return;
-  const engine::Scenario scenario = io::caseScenario(c);
+  auto built = io::caseScenario(c);
+  if (!built) {
+    emit failed(tr("Dry run: %1").arg(QString::fromStdString(built.error())));
+    return;
+  }
+  const engine::Scenario scenario = std::move(*built);
   if (const auto st = engine::validate(scenario); !st) {
     emit failed(tr("Dry run: %1").arg(QString::fromStdString(st.error())));
     return;

@@ -1,5 +1,7 @@
 #include "needlesteer/io/files/case_file.hpp"
 
+#include "case_model_json.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -201,6 +203,7 @@ json caseJson(const Case& c) {
                      {"mu_n", p.muN},
                      {"d_n", p.dN},
                      {"max_commands", p.maxCommands}};
+  j["model"] = caseModelJson(c.model);
   return j;
 }
 
@@ -431,6 +434,14 @@ Case parseCase(const json& j, const fs::path& folder, const std::string& file) {
     q.dN = r.num(p, "d_n", w);
     q.maxCommands = r.integer(p, "max_commands", w);
   }
+  if (j.contains("model")) {  // cases saved before it read as the defaults
+    auto m = parseCaseModelJson(j["model"], "/model");
+    if (!m) {  // "path: why"
+      const std::size_t colon = m.error().find(": ");
+      r.fail(m.error().substr(0, colon), colon == std::string::npos ? "invalid" : m.error().substr(colon + 2));
+    }
+    c.model = *m;
+  }
   return c;
 }
 
@@ -477,6 +488,7 @@ std::string firstDifference(const Case& a, const Case& b) {
     if (!sameEmbedded(s.embedding[i], t.embedding[i])) return "trajectory.embedding[" + std::to_string(i) + "]";
   if (s.pointsOutsideMesh != t.pointsOutsideMesh) return "trajectory.pointsOutsideMesh";
   if (!(a.parameters == b.parameters)) return "parameters";
+  if (!(a.model == b.model)) return "model";
   return {};
 }
 

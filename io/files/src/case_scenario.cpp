@@ -1,29 +1,106 @@
 #include "needlesteer/io/files/case_scenario.hpp"
-#include "needlesteer/io/meshing/meshing.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "needlesteer/engine/mesh_queries.hpp"
+#include "needlesteer/io/meshing/meshing.hpp"
 
 namespace needlesteer::io {
 
-engine::Scenario caseScenario(const Case& c) {
+namespace {
+
+engine::Vec3 metres(const PointMm& p) { return engine::Vec3(p[0], p[1], p[2]) * kMmToM; }
+
+// The direction of the path's first segment: from its first point to the first one at least 2 mm away
+// (the curve is sampled every ~1 mm; one step would carry the sampling's wiggle), or to its last point.
+engine::Vec3 firstDirection(const std::vector<PointMm>& curve) {
+  const engine::Vec3 a = metres(curve.front());
+  for (const auto& p : curve)
+    if ((metres(p) - a).norm() >= 2e-3) return (metres(p) - a).normalized();
+  return (metres(curve.back()) - a).normalized();
+}
+
+constexpr double kEntryOutsideMm = 2.0;  // the thread's entry on the segmented surface, outside the mesh's facets
+
+std::string mmText(const PointMm& p) {
+  char s[96];
+  std::snprintf(s, sizeof s, "(%.2f, %.2f, %.2f) mm", p[0], p[1], p[2]);
+  return s;
+}
+
+// The case's curve from its first point inside the mesh: a thread's entry point lies on the segmented
+// surface, which a CGAL mesh's facets may leave just outside; up to kEntryOutsideMm of it is dropped. A
+// point outside the mesh farther along is an error naming it.
+engine::Result<std::vector<PointMm>> insidePath(const Case& c) {
+  const Eigen::Matrix3Xd x = c.mesh->restPositions();
+  const auto& curve = c.trajectory.curve;
+  std::size_t first = 0;
+  double outside = 0.0;
+  const auto inside = [&](const PointMm& p) { return engine::locatePoint(c.mesh->tets, x, metres(p), 1e-6).has_value(); };
+  while (first < curve.size() && !inside(curve[first])) {
+    if (first > 0) outside += (metres(curve[first]) - metres(curve[first - 1])).norm() / kMmToM;
+    if (outside > kEntryOutsideMm) break;
+    ++first;
+  }
+  if (first == curve.size() || outside > kEntryOutsideMm) {
+    return engine::makeError("the trajectory does not enter the mesh within " + std::to_string(int(kEntryOutsideMm)) +
+                             " mm of its start " + mmText(curve.front()) + ": move its entry onto the foam");
+  }
+  for (std::size_t i = first; i < curve.size(); ++i) {
+    if (!inside(curve[i])) {
+      return engine::makeError("the trajectory leaves the mesh at " + mmText(curve[i]) + " (curve point " +
+                               std::to_string(i) + " of " + std::to_string(curve.size()) +
+                               "): keep the path inside the foam");
+    }
+  }
+  return std::vector<PointMm>(curve.begin() + static_cast<std::ptrdiff_t>(first), curve.end());
+}
+
+}  // namespace
+
+engine::Result<std::shared_ptr<const engine::ModelGeometry>> caseModelGeometry(const Case& c) {
+  if (!c.mesh) return engine::makeError("the case has no tetrahedral mesh: mesh the foam first");
+  if (c.trajectory.curve.size() < 2) return engine::makeError("the case has no trajectory: plan one first");
+  engine::ModelGeometry g;
+  g.source = "case " + (c.name.empty() ? std::string("(unnamed)") : c.name);
+  g.mesh = *c.mesh;
+  auto supports = engine::selectSupports(g.mesh, c.model.supports);
+  if (!supports) return engine::makeError(supports.error());
+  g.supports = std::move(*supports);
+  for (const auto& m : c.markers) g.markers.push_back(metres(m));
+  g.needle.length = c.model.needleLengthMm * kMmToM;
+  g.needle.outerDiameter = c.model.needleOuterDiameterMm * kMmToM;
+  g.needle.innerDiameter = c.model.needleInnerDiameterMm * kMmToM;
+  auto path = insidePath(c);
+  if (!path) return engine::makeError(path.error());
+  const engine::Vec3 direction = firstDirection(*path);
+  if (!direction.allFinite()) return engine::makeError("the trajectory's first points coincide: it has no direction");
+  auto entry = engine::entryOnSurface(g.mesh, metres(path->front()), direction);
+  if (!entry) return engine::makeError(entry.error());
+  g.needleBase = engine::needleStartPose(*entry, direction, g.needle.length, c.model.standOffMm * kMmToM);
+  return engine::makeModelGeometry(std::move(g));
+}
+
+engine::Result<engine::Scenario> caseScenario(const Case& c) {
+  auto geometry = caseModelGeometry(c);
+  if (!geometry) return engine::makeError(geometry.error());
   engine::Scenario scenario = engine::paperScenario();
   scenario.name = c.name.empty() ? "case" : c.name;
+  auto path = insidePath(c);
+  if (!path) return engine::makeError(path.error());
   scenario.trajectory.clear();
   // The controller's path: the curve about every 5 mm (the paper's scenario uses 17 points on 80 mm).
+  const std::vector<PointMm>& curve = *path;
   const size_t stride = std::max<size_t>(1, static_cast<size_t>(std::lround(5.0 / c.parameters.curveStep)));
-  for (size_t i = 0; i < c.trajectory.curve.size(); i += stride) {
-    const auto& p = c.trajectory.curve[i];
-    scenario.trajectory.emplace_back(p[0] * kMmToM, p[1] * kMmToM, p[2] * kMmToM);
-  }
-  if ((c.trajectory.curve.size() - 1) % stride != 0) {
-    const auto& p = c.trajectory.curve.back();
-    scenario.trajectory.emplace_back(p[0] * kMmToM, p[1] * kMmToM, p[2] * kMmToM);
-  }
+  for (size_t i = 0; i < curve.size(); i += stride) scenario.trajectory.push_back(metres(curve[i]));
+  if ((curve.size() - 1) % stride != 0) scenario.trajectory.push_back(metres(curve.back()));
   scenario.hasObstacle = !c.obstacles.empty();
   if (scenario.hasObstacle) {
     const auto& o = c.obstacles.front();
-    scenario.obstacle.center = engine::Vec3(o.centre[0], o.centre[1], o.centre[2]) * kMmToM;
+    scenario.obstacle.center = metres(o.centre);
     scenario.obstacle.radius = o.radius * kMmToM;
   }
   scenario.maxCommands = c.parameters.maxCommands;
@@ -32,6 +109,7 @@ engine::Scenario caseScenario(const Case& c) {
     m->tissueNu = c.parameters.tissueNu;
     m->muN = c.parameters.muN;
     m->dN = c.parameters.dN;
+    m->geometry = *geometry;
   }
   return scenario;
 }

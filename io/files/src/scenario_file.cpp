@@ -1,9 +1,14 @@
 #include "needlesteer/io/files/scenario_file.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
+
+#include "scenario_file_geometry.hpp"
+#include "scene_file_json.hpp"
 
 namespace needlesteer::io {
 
@@ -125,7 +130,7 @@ const char* solverName(engine::TissueSolverMode mode) {
 
 nlohmann::ordered_json vec3(const engine::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-// The model keys of one simulation, nested as the file nests them.
+// The model keys of one simulation, nested as the file nests them (its geometry apart).
 nlohmann::ordered_json modelJson(const engine::ModelParameters& m) {
   nlohmann::ordered_json j;
   j["tissue"]["E"] = m.tissueE;
@@ -144,17 +149,22 @@ nlohmann::ordered_json modelJson(const engine::ModelParameters& m) {
   return j;
 }
 
-}  // namespace
-
-std::string toScenarioJson(const engine::Scenario& s) {
+// The whole scenario; a geometry's long arrays are placeholders of `large` when it is given.
+nlohmann::ordered_json scenarioJson(const engine::Scenario& s, scenario_geometry::LargeArrays* large) {
   // nlohmann writes a double in its shortest round-trip form and parses it back exactly.
   nlohmann::ordered_json j;
   j["name"] = s.name;
+  // One geometry shared by both simulations is written once, as the file gives it (and reads back shared).
+  const bool shared = s.plant.geometry && s.plant.geometry == s.controller.geometry;
+  if (shared) j["model"]["geometry"] = scenario_geometry::toJson(*s.plant.geometry, large);
   j["plant"] = modelJson(s.plant);
+  if (s.plant.geometry && !shared) j["plant"]["geometry"] = scenario_geometry::toJson(*s.plant.geometry, large);
   j["controller"] = modelJson(s.controller);
   j["controller"]["eta"] = s.eta;
   j["controller"]["max_speed"] = s.maxSpeed;
   j["controller"]["jacobian_markers"] = engine::toString(s.jacobianMarkers);
+  if (s.controller.geometry && !shared)
+    j["controller"]["geometry"] = scenario_geometry::toJson(*s.controller.geometry, large);
   nlohmann::ordered_json points = nlohmann::ordered_json::array();
   for (const engine::Vec3& p : s.trajectory) points.push_back(vec3(p));
   j["trajectory"]["points"] = points;
@@ -168,42 +178,119 @@ std::string toScenarioJson(const engine::Scenario& s) {
   j["loop"]["mode"] = engine::toString(s.loop);
   j["loop"]["robot_ticks"] = s.robotTicks;
   j["loop"]["max_lead"] = s.maxLead;
+  return j;
+}
+
+std::string dump(const nlohmann::ordered_json& j) {
   // A name that is not valid UTF-8 gets U+FFFD for its bad bytes rather than an exception.
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
+}  // namespace
+
+std::string toScenarioJson(const engine::Scenario& s) {
+  scenario_geometry::LargeArrays large;
+  const std::string text = dump(scenarioJson(s, &large));
+  if (large.empty()) return text;
+  if (auto spliced = large.splice(text)) return *spliced;
+  return dump(scenarioJson(s, nullptr));  // a name or source holding a placeholder's text: every array in full
+}
+
 namespace {
 
+// Deeper than any scenario (a mesh's node is 6 levels down): refused before the dotted keys are
+// flattened, whose recursion and key strings would grow with the depth.
+constexpr int kMaxDepth = 64;
+
+// Whether the text nests arrays and objects deeper than kMaxDepth (strings skipped).
+bool nestsTooDeep(const std::string& text) {
+  int depth = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\') ++i;
+      else if (c == '"') inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxDepth) return true;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return false;
+}
+
 engine::Result<json> parseJson(const std::string& text, const std::string& name) {
+  if (nestsTooDeep(text))
+    return makeError(name + ": arrays and objects nest more than " + std::to_string(kMaxDepth) + " levels deep");
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
     return makeError(name + ": malformed JSON: " + e.what());
+  } catch (const json::exception& e) {
+    // 406: a number beyond the range of a double (1e999).
+    return makeError(name + ": malformed JSON: " + e.what());
+  }
+}
+
+using Geometry = std::shared_ptr<const engine::ModelGeometry>;
+
+// The "geometry" object of "model", "plant" or "controller", taken out of `j`: nullopt when there is
+// none, a null pointer for "geometry": null (the paper's box).
+engine::Result<std::optional<Geometry>> takeGeometry(json& j, const char* side, const std::string& name,
+                                                     const std::string& baseDir) {
+  if (!j.contains(side) || !j[side].is_object() || !j[side].contains("geometry")) return std::optional<Geometry>{};
+  const json g = std::move(j[side]["geometry"]);
+  j[side].erase("geometry");
+  if (g.is_null()) return std::optional<Geometry>{Geometry{}};
+  const std::string path = std::string("/") + side + "/geometry";
+  try {
+    return std::optional<Geometry>{scenario_geometry::read(g, path, baseDir, name)};
+  } catch (const scene_json::BadValue& e) {
+    return makeError(name + ": " + (e.path.empty() ? std::string() : e.path + ": ") + e.message);
+  } catch (const std::exception& e) {
+    return makeError(name + ": " + path + ": " + e.what());
   }
 }
 
 // The scenario of a parsed file (see parseScenarioJson).
-engine::Result<engine::Scenario> scenarioFromJson(const json& j, const std::string& name) {
+engine::Result<engine::Scenario> scenarioFromJson(json j, const std::string& name, const std::string& baseDir) {
   if (!j.is_object()) return makeError(name + ": a scenario is a JSON object");
+  if (j.contains("geometry"))
+    return makeError(name + ": geometry: belongs in \"model\" (both simulations), \"plant\" or \"controller\"");
+  // The geometries first (each a whole object, not dotted keys); the rest as before.
+  std::optional<Geometry> geometry[3];
+  const char* sides[3] = {"model", "plant", "controller"};
+  for (int i = 0; i < 3; ++i) {
+    auto g = takeGeometry(j, sides[i], name, baseDir);
+    if (!g) return makeError(g.error());
+    geometry[i] = std::move(*g);
+  }
   engine::Scenario s = engine::paperScenario();
   if (j.contains("model")) {
     if (!j["model"].is_object()) return makeError(name + ": model must be an object");
     if (engine::Status st = checkModelKeys(j["model"], "", name); !st) return makeError(st.error());
     if (engine::Status st = apply(j["model"], "", s, name); !st) return makeError(st.error());
+    j.erase("model");
   }
-  json rest = j;
-  rest.erase("model");
-  if (engine::Status st = apply(rest, "", s, name); !st) return makeError(st.error());
+  if (engine::Status st = apply(j, "", s, name); !st) return makeError(st.error());
+  // "model" first, then each side's own.
+  if (geometry[0]) s.plant.geometry = s.controller.geometry = *geometry[0];
+  if (geometry[1]) s.plant.geometry = *geometry[1];
+  if (geometry[2]) s.controller.geometry = *geometry[2];
   if (engine::Status st = engine::validate(s); !st) return makeError(name + ": " + st.error());
   return s;
 }
 
 }  // namespace
 
-engine::Result<engine::Scenario> parseScenarioJson(const std::string& text, const std::string& name) {
+engine::Result<engine::Scenario> parseScenarioJson(const std::string& text, const std::string& name,
+                                                   const std::string& baseDir) {
   auto j = parseJson(text, name);
   if (!j) return makeError(j.error());
-  return scenarioFromJson(*j, name);
+  return scenarioFromJson(std::move(*j), name, baseDir);
 }
 
 engine::Result<engine::Scenario> parseRecordedScenarioJson(const std::string& text, const std::string& name) {
@@ -222,8 +309,9 @@ engine::Result<engine::Scenario> parseRecordedScenarioJson(const std::string& te
     if (j.contains("loop") && j["loop"].is_object() && !j["loop"].contains("max_lead")) j["loop"]["max_lead"] = 3;
     if (j.contains("controller") && j["controller"].is_object() && !j["controller"].contains("jacobian_markers"))
       j["controller"]["jacobian_markers"] = "held";
+    // No "geometry" (every recording before it existed): the paper's box, which was all there was.
   }
-  return scenarioFromJson(j, name);
+  return scenarioFromJson(std::move(j), name, "");
 }
 
 engine::Result<engine::Scenario> readScenarioFile(const std::string& path) {
@@ -231,7 +319,7 @@ engine::Result<engine::Scenario> readScenarioFile(const std::string& path) {
   if (!in) return makeError(path + ": cannot open the file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parseScenarioJson(ss.str(), path);
+  return parseScenarioJson(ss.str(), path, std::filesystem::path(path).parent_path().string());
 }
 
 engine::Result<engine::Scenario> loadScenario(const std::string& nameOrPath) {

@@ -23,10 +23,12 @@
 // scenario files of io/scenario_file.hpp (docs/scenario-format.md). SI units throughout.
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "needlesteer/engine/inverse_controller.hpp"
+#include "needlesteer/engine/model_geometry.hpp"
 
 namespace needlesteer::engine {
 
@@ -48,6 +50,10 @@ struct ModelParameters {
   // forward scenes of the engine are (forward_benchmark.cpp). Default false: the paper's plant, fixed
   // at its corners only. A held plant needs controller.jacobian_markers held (docs/validation.md).
   bool holdMarkers = false;
+  // The model's mesh, supports, markers and needle start (model_geometry.hpp, made by makeModelGeometry,
+  // so always valid); none: the paper's box of `cells` (paper_scene.hpp). Shared, not copied, by the
+  // scenarios that use it: a real mesh is large.
+  std::shared_ptr<const ModelGeometry> geometry;
 };
 
 struct Obstacle {
@@ -106,6 +112,7 @@ Status applyOverride(Scenario& scenario, const std::string& key, const std::stri
 Status applyOverride(ModelParameters& model, const std::string& key, const std::string& value);
 Status validate(const Scenario& scenario);
 
+// The simulation's scene: the model's geometry (or the paper's box) with the model's parameters.
 SceneDescription sceneDescription(const ModelParameters& model);
 
 struct ClosedLoopSample {

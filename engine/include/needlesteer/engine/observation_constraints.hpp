@@ -18,6 +18,10 @@ class ObservationConstraints {
   const std::vector<Vec3>& observations() const { return observations_; }
   // Binds each model point to the closest observation, farther than maxDistance means unbound.
   void bind(const Eigen::Matrix3Xd& tissue, double maxDistance);
+  // Binds model point i to observation i (the observations are named, in the model points' order: the
+  // plant's and the tracker's markers M0, M1, …); a missing or non-finite observation leaves it unbound.
+  // No radius: markers closer together than the foam's displacement are never mixed up.
+  void bindByName();
   const std::vector<int>& binding() const { return binding_; }
   // One bilateral 3-row block per bound model point.
   void define(ConstraintRows& rows, const Eigen::Matrix3Xd& tissue, const Eigen::VectorXd& tissueFree) const;

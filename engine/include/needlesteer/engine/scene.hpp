@@ -30,7 +30,12 @@ struct SceneDescription {
   std::vector<EmbeddedPoint> markers;  // model points m̄ for the observation constraints
   double needleRegularisation = 1e3;   // k_n [N/m, N·m/rad] on the base node (eq. 11)
   double tissueRegularisation = 0.0;   // k_v [N/m] on the nodes of elements carrying a marker
-  double observationBindDistance = 0.02;  // ICP pairing radius [m]
+  double observationBindDistance = 0.02;  // ICP pairing radius [m] (nearest pairing only)
+  // How observations are paired with the markers: by name (observation i is marker Mi: a model built from
+  // a case, whose plant and tracker name their markers) or to the nearest within the radius above (the
+  // paper's footnote: unnamed points, and the forward scenes).
+  enum class MarkerPairing { nearest, byName };
+  MarkerPairing markerPairing = MarkerPairing::nearest;
   // α ∈ (0, 1]: each step applies α times its corrective increment (the damped Newton step of §III).
   // The quasi-static scheme takes one linearised step per command; on a soft plate that is dragged
   // sideways and stretched (the free foam of closed_loop.hpp) the full step of the R K₀ Rᵀ tangent
@@ -148,6 +153,7 @@ class Scene {
   RobotBaseConstraint base_;
   Pose statePose_;  // the robot pose the state was reached with (see step())
   double bindDistance_ = 0.02;
+  SceneDescription::MarkerPairing pairing_ = SceneDescription::MarkerPairing::nearest;
   double sceneSize_ = 1.0;  // [m], for the blow-up check of a step
   GaussSeidelSolver solver_;
   ConstraintRows rows_;

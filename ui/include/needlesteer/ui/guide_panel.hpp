@@ -30,6 +30,8 @@ class GuidePanel : public QWidget {
 
   // What the next session runs (the planned case as a scenario) and what its recording is named after.
   void setScenario(const engine::Scenario& scenario, const QString& caseName, const std::string& caseJson = "{}");
+  // The case cannot be simulated (no mesh, no supports, ...): nothing to start, and the panel says why.
+  void setScenarioError(const QString& why);
   bool hasScenario() const { return hasScenario_; }
   // The robot the commands go to while it inserts (not owned; nullptr: simulation only).
   void setRobotLink(io::RobotLink* link) { robot_ = link; }
@@ -89,6 +91,7 @@ class GuidePanel : public QWidget {
   GuidePlots* plots_ = nullptr;
   engine::Scenario scenario_;
   bool hasScenario_ = false;
+  QString scenarioError_;
   QString caseName_;
   std::string caseJson_ = "{}";
   io::RobotLink* robot_ = nullptr;

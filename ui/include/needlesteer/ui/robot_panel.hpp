@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "needlesteer/engine/closed_loop.hpp"
 #include "needlesteer/engine/result.hpp"
 #include "needlesteer/engine/robot_base_constraint.hpp"
 #include "needlesteer/io/camera/hand_eye_calibration.hpp"
@@ -58,9 +59,12 @@ class RobotPanel : public QWidget {
   // never replaced nor destroyed: Connect and setLink() refuse.
   void setLinkLocked(bool locked);
   bool linkLocked() const { return linkLocked_; }
-  // The bundled simulated robot (in-process, on 127.0.0.1, coupled to the paper's plant) as the link;
+  // The bundled simulated robot (in-process, on 127.0.0.1, coupled to setSimulatedPlant's plant) as the link;
   // only in place of a disconnected link. False, with the reason in the log, otherwise.
   bool useSimulatedRobot();
+  // The foam the simulated robot pushes its needle into: the case's plant (its mesh, supports, markers and
+  // needle start); none: the paper's foam, which the log then names.
+  void setSimulatedPlant(std::optional<engine::ModelParameters> plant) { simulatedPlant_ = std::move(plant); }
   // The state as the panel last learned it from the link's events (what its buttons show).
   io::RobotState state() const { return state_; }
   std::optional<engine::Pose> pose() const { return pose_; }
@@ -149,6 +153,7 @@ class RobotPanel : public QWidget {
   bool injected_ = false;  // setLink() gave the link: the settings do not apply to it
   io::RobotState state_ = io::RobotState::disconnected;
   std::optional<engine::Pose> pose_;
+  std::optional<engine::ModelParameters> simulatedPlant_;
   std::uint64_t targetsSent_ = 0, targetsClamped_ = 0;
   const io::TrackerReceiver* tracker_ = nullptr;
   std::shared_ptr<const io::TrackerReceiver> ownedTracker_;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "needlesteer/io/files/case_file.hpp"
+#include "needlesteer/io/files/case_planning.hpp"
 
 namespace needlesteer::ui {
 
@@ -59,8 +60,9 @@ class SetTrajectoryCommand : public TrajectoryCommand {
                        const QString& text);
 };
 
-// Control points along a centerline: both ends and about one every `spacingMm` of arc length in between.
-std::vector<io::PointMm> controlPointsFromCenterline(const std::vector<io::PointMm>& centerline, double spacingMm);
+// Control points along a centerline: both ends and about one every `spacingMm` of arc length in between
+// (io/files/case_planning.hpp, which the CLI's `plan` uses too).
+using io::controlPointsFromCenterline;
 
 // Where a point clicked in a view goes: the index to insert it at when it lies within `toleranceMm` of the
 // curve between two control points, or the end (append) otherwise.

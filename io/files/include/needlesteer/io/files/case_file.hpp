@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "needlesteer/engine/mesh_queries.hpp"
+#include "needlesteer/engine/support_selector.hpp"
 #include "needlesteer/engine/result.hpp"
 #include "needlesteer/engine/tet_mesh.hpp"
 #include "needlesteer/io/meshing/meshing.hpp"
@@ -80,6 +81,18 @@ struct CaseParameters {
   bool operator==(const CaseParameters&) const = default;
 };
 
+// What the case's simulations are built from beside its mesh, markers and trajectory (io::caseScenario):
+// the foam's supports and the needle. Defaults: the paper's clamping (the corner edges of the foam's
+// oriented box) and its 21 G, 12 cm needle, its tip 0.5 mm before the entry point.
+struct CaseModel {
+  engine::SupportSelector supports;  // lengths in metres, as the engine's
+  double needleLengthMm = 120.0;
+  double needleOuterDiameterMm = 0.8192;
+  double needleInnerDiameterMm = 0.514;
+  double standOffMm = 0.5;
+  bool operator==(const CaseModel&) const = default;
+};
+
 struct Case {
   std::string name;
   CaseImage image;
@@ -91,6 +104,7 @@ struct Case {
   std::optional<engine::TetMesh> mesh;  // metres (SI), as the engine uses it
   CaseTrajectory trajectory;
   CaseParameters parameters;
+  CaseModel model;
 };
 
 // Field by field, doubles compared exactly (==).

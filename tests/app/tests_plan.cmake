@@ -1,0 +1,67 @@
+# plan, insert --case and bench --case (issue 16): a case planned from the phantom of cli.phantom.both in one
+# go (box mesher: the paper's 2592 elements, its 25 markers, the 16 nodes of the foam's corner edges), then
+# the closed loop and its benchmark on that case's own model; wrong command lines exit 2, bad inputs 1.
+set(_plan_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_plan)
+set(_plan_case ${_plan_dir}/phantom.nscase)
+add_test(NAME cli.plan.box COMMAND ${_cli} plan ${_phantom_dir}/phantom.nrrd --out ${_plan_case} --box --json)
+set_tests_properties(cli.plan.box PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom FIXTURES_SETUP cli_plan
+  PASS_REGULAR_EXPRESSION
+  "\"case\": \"[^\"]*phantom.nscase\".*\"markers\": 25,.*\"mesher\": \"box\",.*\"name\": \"phantom\",.*\"nodes\": 700,.*\"supports\": 16,.*\"supports_selector\": \"corner-edges\".*\"tets\": 2592,.*\"trajectory\": {.*\"length_mm\": (79|80)(\\.[0-9]*)?.*\"points_outside_mesh\": 0.*\"warnings\": \\[\\]")
+add_test(NAME cli.plan.dicom_faces COMMAND ${_cli} plan ${_phantom_dir}/dicom --out ${_plan_dir}/faces.nscase --box
+  --supports faces:length-,thickness-)
+set_tests_properties(cli.plan.dicom_faces PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom PASS_REGULAR_EXPRESSION
+  "case 'faces', box mesher.*tetrahedra +2592 on 700 nodes.*markers +25.*supports +[1-9][0-9]* nodes \\(faces:length-,thickness-\\).*trajectory +(79|80)(\\.[0-9]*)? mm from the thread")
+add_test(NAME cli.insert.case
+  COMMAND ${_cli} insert --case ${_plan_case} --set max_commands=60 --out ${_plan_dir}/insert --json)
+set_tests_properties(cli.insert.case PROPERTIES LABELS unit FIXTURES_REQUIRED cli_plan FIXTURES_SETUP cli_plan_insert
+  ENVIRONMENT "OPENBLAS_NUM_THREADS=1" PASS_REGULAR_EXPRESSION
+  "\"case\": \"[^\"]*phantom.nscase\",.*\"commands\": [1-9][0-9]*,.*\"commands_per_second\": [0-9.e+]+,.*\"max_error_mm\": [0-9.e+-]+,.*\"mean_error_mm\": [0-9.e+-]+,.*\"model\": {[^}]*\"markers\": 25,[^}]*\"nodes\": 700,[^}]*\"supports\": 16,[^}]*\"tets\": 2592[^}]*}.*\"scenario\": \"phantom\".*\"status\": \"[a-z]+\"")
+add_test(NAME cli.insert.case_files COMMAND ${CMAKE_COMMAND} -DDIR=${_plan_dir}/insert
+  "-DPNGS=error_depth.png:960:540|paths.png:960:900"
+  "-DTEXTS=report.json:\"case\": \"[^\"]*phantom.nscase\"|timeseries.csv:^command,depth_mm,tip_error_mm,"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report_files.cmake)
+set_tests_properties(cli.insert.case_files PROPERTIES LABELS unit FIXTURES_REQUIRED cli_plan_insert)
+add_test(NAME cli.bench.case COMMAND ${_cli} bench --case ${_plan_case} --commands 20 --json)
+set_tests_properties(cli.bench.case PROPERTIES LABELS unit FIXTURES_REQUIRED cli_plan ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
+  PASS_REGULAR_EXPRESSION
+  "\"case\": \"[^\"]*phantom.nscase\",.*\"commands_per_second\": [0-9.e+]+,.*\"constraint_space_speedup\": [0-9.e+]+,.*\"model\": {[^}]*\"tets\": 2592[^}]*}.*\"motion_space_commands_per_second\": [0-9.e+]+,.*\"phase_ms\": {[^}]*\"cc\"[^}]*\"cd\"[^}]*\"fm\"[^}]*\"sc\"[^}]*\"total\"")
+# The box mesher refuses a foam turned on the table (its box of bounds would be the wrong shape).
+set(_tilted_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_tilted)
+add_test(NAME cli.plan.tilted_phantom COMMAND ${_cli} phantom --out ${_tilted_dir} --format nrrd --pose 15,10,0 --json)
+set_tests_properties(cli.plan.tilted_phantom PROPERTIES LABELS unit FIXTURES_SETUP cli_phantom_tilted)
+needlesteer_cli_exit_test(cli.plan.exit1.box_tilted 1 "plan;${_tilted_dir}/phantom.nrrd;--out;${_plan_dir}/tilted.nscase;--box")
+set_tests_properties(cli.plan.exit1.box_tilted PROPERTIES FIXTURES_REQUIRED cli_phantom_tilted PASS_REGULAR_EXPRESSION
+  "exit 1: needlesteer-cli: plan: [^\n]*phantom.nrrd: the box mesher cannot mesh this foam: .*use the CGAL mesher")
+# NAME|ARGS|EXPECTED: files that are not a CT of the phantom, a case that is not there.
+set(_segment_labels ${CMAKE_CURRENT_BINARY_DIR}/cli_segment/labels.nrrd)
+foreach(_case "plan.exit1.not_an_image|plan;${_scenarios}/softer_controller.json;--out;${_plan_dir}/bad.nscase|plan: [^\n]*softer_controller.json"
+              "plan.exit1.labels_not_ct|plan;${_segment_labels};--out;${_plan_dir}/bad.nscase;--box|plan: [^\n]*labels.nrrd: cannot segment"
+              "insert.exit1.missing_case|insert;--case;${_plan_dir}/no_such.nscase|insert: [^\n]*no_such.nscase: no such case folder"
+              "bench.exit1.missing_case|bench;--case;${_plan_dir}/no_such.nscase|bench: [^\n]*no_such.nscase: no such case folder")
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _name)
+  list(GET _parts -1 _expect)
+  list(SUBLIST _parts 1 -1 _args)
+  list(POP_BACK _args)
+  needlesteer_cli_exit_test(cli.${_name} 1 "${_args}")
+  set_tests_properties(cli.${_name} PROPERTIES PASS_REGULAR_EXPRESSION "${_expect}")
+endforeach()
+set_tests_properties(cli.plan.exit1.labels_not_ct PROPERTIES FIXTURES_REQUIRED cli_segment)
+# NAME|ARGS|EXPECTED: wrong command lines.
+foreach(_case "plan.exit2.no_out|plan;x.nrrd|--out CASE is required"
+              "plan.exit2.box_and_target|plan;x.nrrd;--out;${_plan_dir}/bad.nscase;--box;--target-tets;5000|--box and --target-tets exclude each other"
+              "plan.exit2.bad_target|plan;x.nrrd;--out;${_plan_dir}/bad.nscase;--target-tets;100|--target-tets needs an integer 2500"
+              "plan.exit2.bad_supports|plan;x.nrrd;--out;${_plan_dir}/bad.nscase;--supports;edges|--supports must be corner-edges, faces:FACE,… or indices:I,…, got 'edges'"
+              "plan.exit2.bad_face|plan;x.nrrd;--out;${_plan_dir}/bad.nscase;--supports;faces:top|unknown face 'top'"
+              "plan.exit2.bad_index|plan;x.nrrd;--out;${_plan_dir}/bad.nscase;--supports;indices:0,-5|'-5' is not a node index"
+              "insert.exit2.case_and_scenario|insert;--case;${_plan_case};--scenario;paper|--case and --scenario exclude each other"
+              "bench.exit2.case_and_scenario|bench;--case;${_plan_case};--scenario;paper|--case and --scenario exclude each other"
+              "bench.exit2.case_and_steps|bench;--case;${_plan_case};--steps;10|do not take --mode or --steps")
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _name)
+  list(GET _parts -1 _expect)
+  list(SUBLIST _parts 1 -1 _args)
+  list(POP_BACK _args)
+  needlesteer_cli_exit_test(cli.${_name} 2 "${_args}")
+  set_tests_properties(cli.${_name} PROPERTIES PASS_REGULAR_EXPRESSION "${_expect}")
+endforeach()
