@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "mesh_query_kernels.hpp"
+
 namespace needlesteer::engine {
 
 Vec3 EmbeddedPoint::position(const Eigen::Matrix3Xd& x) const {
@@ -29,11 +31,9 @@ std::optional<EmbeddedPoint> locatePoint(const std::vector<std::array<int, 4>>& 
   double bestMin = -std::numeric_limits<double>::infinity();
   for (size_t e = 0; e < tets.size(); ++e) {
     const auto& t = tets[e];
-    Eigen::AlignedBox3d box;
-    for (int n : t) box.extend(x.col(n));
-    if (box.exteriorDistance(p) > 1e-6 * box.diagonal().norm() + 1e-12) continue;
-    const auto w = barycentric(p, x.col(t[0]), x.col(t[1]), x.col(t[2]), x.col(t[3]));
-    const double minW = std::min(std::min(w[0], w[1]), std::min(w[2], w[3]));
+    std::array<double, 4> w;
+    double minW;
+    if (!detail::tetWeights(t, x, p, w, minW)) continue;
     // On a shared face several elements qualify: keep the one p is most inside.
     if (minW >= -tol && minW > bestMin) {
       bestMin = minW;
@@ -77,14 +77,8 @@ std::optional<SurfacePoint> closestSurfacePoint(const std::vector<std::array<int
                                                 const Eigen::Matrix3Xd& x, const Vec3& p) {
   std::optional<SurfacePoint> best;
   for (size_t t = 0; t < triangles.size(); ++t) {
-    const auto& tri = triangles[t];
-    const Vec3 a = x.col(tri[0]), b = x.col(tri[1]), c = x.col(tri[2]);
-    const auto w = closestPointOnTriangle(p, a, b, c);
-    const Vec3 q = w[0] * a + w[1] * b + w[2] * c;
-    const double d = (p - q).norm();
-    if (!best || d < best->distance) {
-      best = SurfacePoint{static_cast<int>(t), tri, w, q, (b - a).cross(c - a).normalized(), d};
-    }
+    const detail::TriangleHit h = detail::triangleHit(triangles[t], x, p);
+    if (!best || h.d < best->distance) best = detail::surfacePoint(static_cast<int>(t), triangles[t], x, h);
   }
   return best;
 }

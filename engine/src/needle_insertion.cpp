@@ -57,7 +57,8 @@ void NeedleInsertion::define(ConstraintRows& rows, const ConstraintContext& ctx)
 
 void NeedleInsertion::defineContact(ConstraintRows& rows, const ConstraintContext& ctx) {
   const int tip = ctx.needle.nodeCount() - 1;
-  auto closest = closestSurfacePoint(surface_, ctx.tissue, ctx.needle.tipPosition());
+  surface_.refit(ctx.tissue);  // the tissue has moved since the last step
+  auto closest = surface_.closest(ctx.tissue, ctx.needle.tipPosition());
   if (!closest) return;
   const Vec3 n = closest->normal;
   const double gap = n.dot(ctx.needle.tipPosition() - closest->point);
@@ -107,7 +108,8 @@ void NeedleInsertion::defineSliding(ConstraintRows& rows, const ConstraintContex
 }
 
 void NeedleInsertion::addPointAt(const Vec3& p, const Eigen::Matrix3Xd& tissue) {
-  if (auto e = locatePoint(tets_, tissue, p, 1e-6)) points_.push_back(*e);
+  tets_.refit(tissue);  // only here: a point is added every d_n, not every step
+  if (auto e = tets_.locate(tissue, p, 1e-6)) points_.push_back(*e);
 }
 
 void NeedleInsertion::update(const Eigen::VectorXd& lambda, const Eigen::Matrix3Xd& tissue,

@@ -32,7 +32,8 @@ Result<Scene> Scene::create(SceneDescription d) {
   s.tissue_ = std::make_unique<TissueSystem>(std::move(*tissue));
   s.needle_ = std::make_unique<NeedleSystem>(std::move(*needle));
   s.needle_->setRegularisation(d.needleRegularisation);
-  s.insertion_ = std::make_unique<NeedleInsertion>(d.mesh.tets, d.mesh.surfaceTriangles(), d.insertion);
+  s.insertion_ = std::make_unique<NeedleInsertion>(d.mesh.tets, d.mesh.surfaceTriangles(), d.insertion,
+                                                 d.mesh.restPositions());
   s.observations_ = std::make_unique<ObservationConstraints>(std::move(d.markers));
   if (d.tissueRegularisation > 0) s.tissue_->setRegularisation(s.observations_->carrierNodes(), d.tissueRegularisation);
   s.base_.setTarget(d.needleBase);

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string>
 
+#include "needlesteer/engine/spatial_index.hpp"
+
 namespace needlesteer::engine {
 
 namespace {
@@ -21,12 +23,13 @@ Result<Trajectory> Trajectory::embed(const std::vector<Vec3>& points, const std:
   if (points.size() < 2) return makeError("trajectory: needs at least 2 points, got " + std::to_string(points.size()));
   Trajectory t;
   t.points_.reserve(points.size());
+  const TetLocator locator(tets, restPositions);  // built once: then O(log N) per point
   for (size_t j = 0; j < points.size(); ++j) {
     const Vec3& p = points[j];
     if (!p.allFinite()) return makeError("trajectory: point " + std::to_string(j) + " is not finite");
     if (j > 0 && (p - points[j - 1]).norm() <= 1e-12)
       return makeError("trajectory: point " + std::to_string(j) + " coincides with point " + std::to_string(j - 1));
-    auto e = locatePoint(tets, restPositions, p, tolerance);
+    auto e = locator.locate(restPositions, p, tolerance);
     if (!e) return makeError("trajectory: point " + std::to_string(j) + " " + describe(p) + " lies outside the tissue mesh");
     t.points_.push_back(*e);
   }

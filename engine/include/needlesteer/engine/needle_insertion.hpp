@@ -12,6 +12,7 @@
 #include "needlesteer/engine/constraint_rows.hpp"
 #include "needlesteer/engine/mesh_queries.hpp"
 #include "needlesteer/engine/result.hpp"
+#include "needlesteer/engine/spatial_index.hpp"
 
 namespace needlesteer::engine {
 
@@ -44,9 +45,10 @@ struct ShaftPoint {
 
 class NeedleInsertion {
  public:
+  // rest: the tissue's rest positions, where the spatial indices are built (refitted before each query).
   NeedleInsertion(std::vector<std::array<int, 4>> tets, std::vector<std::array<int, 3>> surface,
-                  InsertionParameters params)
-      : tets_(std::move(tets)), surface_(std::move(surface)), params_(params) {}
+                  InsertionParameters params, const Eigen::Matrix3Xd& rest)
+      : tets_(std::move(tets), rest), surface_(std::move(surface), rest), params_(params) {}
 
   const InsertionParameters& parameters() const { return params_; }
   void setParameters(const InsertionParameters& p) { params_ = p; }
@@ -80,8 +82,8 @@ class NeedleInsertion {
   void defineSliding(ConstraintRows& rows, const ConstraintContext& ctx);
   void addPointAt(const Vec3& p, const Eigen::Matrix3Xd& tissue);
 
-  std::vector<std::array<int, 4>> tets_;
-  std::vector<std::array<int, 3>> surface_;
+  TetLocator tets_;
+  SurfaceLocator surface_;
   InsertionParameters params_;
   bool punctured_ = false;
   std::vector<EmbeddedPoint> points_;
