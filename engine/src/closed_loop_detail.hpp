@@ -137,6 +137,14 @@ struct Loop {
 
   void finish() {
     rep.meanError /= std::max(inside, 1);
+    // A tip inside the foam that never punctured it went through the surface without the contact (a
+    // surface the contact did not catch): no insertion was simulated, whatever the controller concluded.
+    if (inside == 0 && rep.status != "cancelled" &&
+        locatePoint(plantDesc.mesh.tets, plant->tissue().positions(), plant->needle().tipPosition(), 1e-9)) {
+      rep.status = "failed";
+      rep.message = "the needle's tip is inside the foam but never punctured its surface (the tip-surface contact "
+                    "was not made): no insertion was simulated";
+    }
     if (!scenario.hasObstacle) rep.obstacleClearance = 0;
     // Shaft: the plant's needle nodes inside its deformed foam.
     const auto& x = plant->tissue().positions();

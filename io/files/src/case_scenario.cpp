@@ -24,6 +24,12 @@ engine::Vec3 firstDirection(const std::vector<PointMm>& curve) {
 }
 
 constexpr double kEntryOutsideMm = 2.0;  // the thread's entry on the segmented surface, outside the mesh's facets
+// The controller's path starts this far inside the foam, as the paper's does (1 mm): a target on the
+// surface itself moves with the surface that the tip indents before the puncture, and holds the tip
+// there. On the paper's set-up planned from its phantom, a path from the surface with the needle along the
+// thread's first 2 mm pressed the entry face for ~45 commands and missed by 0.81 mm on average; from 1 mm
+// in, 0.080 mm (docs/validation.md).
+constexpr double kPathStartDepthMm = 1.0;
 
 std::string mmText(const PointMm& p) {
   char s[96];
@@ -31,9 +37,9 @@ std::string mmText(const PointMm& p) {
   return s;
 }
 
-// The case's curve from its first point inside the mesh: a thread's entry point lies on the segmented
-// surface, which a CGAL mesh's facets may leave just outside; up to kEntryOutsideMm of it is dropped. A
-// point outside the mesh farther along is an error naming it.
+// The case's curve from kPathStartDepthMm past its first point inside the mesh: a thread's entry point lies
+// on the segmented surface, which a CGAL mesh's facets may leave just outside; up to kEntryOutsideMm of it
+// is dropped. A point outside the mesh farther along is an error naming it.
 engine::Result<std::vector<PointMm>> insidePath(const Case& c) {
   const Eigen::Matrix3Xd x = c.mesh->restPositions();
   const auto& curve = c.trajectory.curve;
@@ -56,7 +62,14 @@ engine::Result<std::vector<PointMm>> insidePath(const Case& c) {
                                "): keep the path inside the foam");
     }
   }
-  return std::vector<PointMm>(curve.begin() + static_cast<std::ptrdiff_t>(first), curve.end());
+  // From kPathStartDepthMm of arc length past the first point inside (keeping at least two points).
+  double along = 0.0;
+  std::size_t start = first;
+  while (start + 2 < curve.size() && along < kPathStartDepthMm) {
+    along += (metres(curve[start + 1]) - metres(curve[start])).norm() / kMmToM;
+    ++start;
+  }
+  return std::vector<PointMm>(curve.begin() + static_cast<std::ptrdiff_t>(start), curve.end());
 }
 
 }  // namespace
