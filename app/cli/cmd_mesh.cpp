@@ -51,17 +51,9 @@ Command meshCommand() {
     if (!out || out->empty()) return usageError("mesh", "--out DIR is required");
     io::TetMeshingOptions meshing;
     if (const auto t = args.value("target-tets")) {
-      std::size_t used = 0;
-      int n = 0;
-      try {
-        n = std::stoi(*t, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != t->size() || n < 2500 || n > 50000) {
-        return usageError("mesh", "--target-tets needs an integer 2500 … 50000, got '" + *t + "'");
-      }
-      meshing.targetTets = n;
+      const auto n = integerIn(*t, 2500, 50000);
+      if (!n) return usageError("mesh", "--target-tets needs an integer 2500 … 50000, got '" + *t + "'");
+      meshing.targetTets = *n;
     }
     const bool box = args.has("box");
     if (box && args.has("target-tets")) return usageError("mesh", "--box and --target-tets exclude each other");

@@ -118,17 +118,9 @@ Command planCommand() {
     options.parameters.cgalMesher = !args.has("box");
     if (args.has("box") && args.has("target-tets")) return usageError("plan", "--box and --target-tets exclude each other");
     if (const auto t = args.value("target-tets")) {
-      std::size_t used = 0;
-      int n = 0;
-      try {
-        n = std::stoi(*t, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != t->size() || n < 2500 || n > 50000) {
-        return usageError("plan", "--target-tets needs an integer 2500 … 50000, got '" + *t + "'");
-      }
-      options.parameters.targetTets = n;
+      const auto n = integerIn(*t, 2500, 50000);
+      if (!n) return usageError("plan", "--target-tets needs an integer 2500 … 50000, got '" + *t + "'");
+      options.parameters.targetTets = *n;
     }
     if (const auto s = args.value("supports")) {
       std::string error;

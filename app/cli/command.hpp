@@ -31,6 +31,8 @@ struct Command {
 // (with a pointer to the command's help; returns kExitUsage) or a failure (returns kExitFailure).
 int usageError(const std::string& command, const std::string& message);
 int commandFailure(const std::string& command, const std::string& message);
+// The whole of `text` as an integer in [lo, hi], or none.
+std::optional<int> integerIn(const std::string& text, int lo, int hi);
 
 // The scenario that insert and bench run: --case CASE (a planned case: io::openCase, then io::caseScenario)
 // or --scenario NAME|FILE ('paper' or a scenario file; 'paper' when neither is given). The caller refuses

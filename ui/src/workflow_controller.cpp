@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "needlesteer/engine/closed_loop.hpp"
+#include "needlesteer/io/files/case_planning.hpp"
 #include "needlesteer/io/files/case_scenario.hpp"
 #include "needlesteer/io/meshing/meshing.hpp"
 #include "needlesteer/io/imaging/phantom.hpp"
@@ -20,19 +21,6 @@ namespace {
 
 const char* kDemoFormat = "synthetic";
 const char* kDemoDescription = "demo phantom (seed 1)";
-
-io::CaseImage imageReference(const io::Volume& v) {
-  io::CaseImage im;
-  im.path = v.metadata.sourcePath;
-  im.seriesUid = v.metadata.seriesUid;
-  im.format = v.metadata.sourceFormat;
-  im.description = v.metadata.seriesDescription;
-  im.size = v.size;
-  im.spacing = v.spacing;
-  im.origin = v.origin;
-  im.direction = v.direction;
-  return im;
-}
 
 bool sameGeometry(const io::CaseImage& a, const io::CaseImage& b) {
   return a.size == b.size && a.spacing == b.spacing && a.origin == b.origin && a.direction == b.direction;
@@ -83,7 +71,7 @@ bool WorkflowController::importDemoPhantom() {
     progress(1.0);
     return [this, phantom] {
       auto volume = std::make_shared<io::Volume>(std::move(phantom->volume));
-      io::CaseImage ref = imageReference(*volume);
+      io::CaseImage ref = io::caseImageReference(*volume);
       ref.path.clear();
       ref.format = kDemoFormat;
       ref.description = kDemoDescription;
@@ -116,7 +104,7 @@ void WorkflowController::importPath(const QString& path, const QString& seriesUi
                   return [this, shared, path] {
                     auto volume = std::make_shared<io::Volume>(std::move(shared->volume));
                     emit succeeded();
-                    document_->setImage(volume, imageReference(*volume), QFileInfo(path).completeBaseName());
+                    document_->setImage(volume, io::caseImageReference(*volume), QFileInfo(path).completeBaseName());
                     QString warnings;
                     for (const auto& w : shared->report.warnings) warnings += QStringLiteral("<li>%1</li>").arg(QString::fromStdString(w).toHtmlEscaped());
                     emit imported(path, tr("<b>%1</b> (%2): %3 × %4 × %5 voxels, spacing %6 × %7 × %8 mm%9")
@@ -321,7 +309,7 @@ void WorkflowController::loadCaseImage() {
     }
     return [this, volume, ref, caseFile] {
       if (document_->filePath() != caseFile) return;  // another case was opened meanwhile
-      if (!sameGeometry(imageReference(*volume), ref)) {
+      if (!sameGeometry(io::caseImageReference(*volume), ref)) {
         emit failed(tr("The image found for this case has another geometry than the one it was planned on; not used."));
         return;
       }

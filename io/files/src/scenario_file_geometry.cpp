@@ -3,7 +3,6 @@
 #include "scenario_file_geometry.hpp"
 
 #include <algorithm>
-#include <filesystem>
 #include <utility>
 
 #include "needlesteer/io/common/file_text.hpp"
@@ -21,7 +20,6 @@ using engine::Vec3;
 using json = nlohmann::json;
 using ojson = nlohmann::ordered_json;
 using detail::formatNumber;
-using detail::lowerExtension;
 using scene_json::array;
 using scene_json::boolean;
 using scene_json::Bound;
@@ -31,6 +29,7 @@ using scene_json::direction;
 using scene_json::fail;
 using scene_json::indexIn;
 using scene_json::integer;
+using scene_json::meshFromFile;
 using scene_json::Object;
 using scene_json::optionalNumber;
 using scene_json::vec3;
@@ -79,29 +78,11 @@ TetMesh inlineMesh(const Object& o) {
 }
 
 TetMesh fileMesh(const Object& o, const std::string& baseDir, std::string& source) {
-  const json& f = o["file"];
-  if (!f.is_string() || f.get<std::string>().empty())
-    fail(o.path("file"), "must be a file name, got " + describe(f));
-  std::filesystem::path p(f.get<std::string>());
-  if (p.is_relative() && !baseDir.empty()) p = std::filesystem::path(baseDir) / p;
-  const double scale = optionalNumber(o, "scale", 1.0, Bound::Positive);
-  const std::string ext = lowerExtension(p.string());
-  if (ext != ".msh" && ext != ".vtu")
-    fail(o.path("file"), "unknown mesh file type '" + ext + "' (supported: .msh, .vtu)");
-  std::string regionArray;
-  if (o.has("region_array")) {
-    const json& r = o["region_array"];
-    if (ext != ".vtu") fail(o.path("region_array"), "is only used by .vtu files");
-    if (!r.is_string() || r.get<std::string>().empty())
-      fail(o.path("region_array"), "must be a cell array name, got " + describe(r));
-    regionArray = r.get<std::string>();
-  }
-  auto m =
-      ext == ".msh" ? readGmshTetMesh(p.string(), scale) : readVtuTetMesh(p.string(), scale, regionArray);
-  if (!m) fail(o.path("file"), m.error());
-  checkSize(m->nodes.size(), m->tets.size(), o.path("file"), p.string() + ": ");
-  source = p.string();
-  return std::move(*m);
+  std::string path;
+  TetMesh m = meshFromFile(o, baseDir, &path);
+  checkSize(m.nodes.size(), m.tets.size(), o.path("file"), path + ": ");
+  source = path;
+  return m;
 }
 
 TetMesh mesh(const json& j, const std::string& path, const std::string& baseDir, std::string& source) {

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
 #include "needlesteer/io/common/file_text.hpp"
+#include "needlesteer/io/meshing/tet_mesh_file.hpp"
 
 namespace needlesteer::io::scene_json {
 
@@ -132,6 +134,30 @@ Quat orientationOf(const Object& o, const Quat& fallback) {
   if (o.has("orientation")) return quaternion(o["orientation"], o.path("orientation"));
   if (o.has("direction")) return alongDirection(direction(o["direction"], o.path("direction")));
   return fallback;
+}
+
+engine::TetMesh meshFromFile(const Object& o, const std::string& baseDir, std::string* resolved) {
+  const json& f = o["file"];
+  if (!f.is_string() || f.get<std::string>().empty())
+    fail(o.path("file"), "must be a file name, got " + describe(f));
+  std::filesystem::path p(f.get<std::string>());
+  if (p.is_relative() && !baseDir.empty()) p = std::filesystem::path(baseDir) / p;
+  const double scale = optionalNumber(o, "scale", 1.0, Bound::Positive);
+  const std::string ext = detail::lowerExtension(p.string());
+  if (ext != ".msh" && ext != ".vtu")
+    fail(o.path("file"), "unknown mesh file type '" + ext + "' (supported: .msh, .vtu)");
+  std::string regionArray;
+  if (o.has("region_array")) {
+    const json& r = o["region_array"];
+    if (ext != ".vtu") fail(o.path("region_array"), "is only used by .vtu files");
+    if (!r.is_string() || r.get<std::string>().empty())
+      fail(o.path("region_array"), "must be a cell array name, got " + describe(r));
+    regionArray = r.get<std::string>();
+  }
+  auto m = ext == ".msh" ? readGmshTetMesh(p.string(), scale) : readVtuTetMesh(p.string(), scale, regionArray);
+  if (!m) fail(o.path("file"), m.error());
+  if (resolved) *resolved = p.string();
+  return std::move(*m);
 }
 
 }  // namespace needlesteer::io::scene_json

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "needlesteer/engine/tet_mesh.hpp"
 #include "needlesteer/engine/types.hpp"
 
 namespace needlesteer::io::scene_json {
@@ -87,5 +88,10 @@ Quat quaternion(const json& j, const std::string& path);
 Quat alongDirection(const Vec3& d);
 // "orientation" or "direction" of an object, else `fallback`.
 Quat orientationOf(const Object& o, const Quat& fallback);
+
+// The mesh file an object names: "file" (.msh or .vtu; relative to `baseDir` unless "" or absolute), an
+// optional "scale" to metres and, for .vtu, "region_array". The path read goes to `*resolved` when given.
+// Scene files and scenario files' geometries take their meshes this way.
+engine::TetMesh meshFromFile(const Object& o, const std::string& baseDir, std::string* resolved = nullptr);
 
 }  // namespace needlesteer::io::scene_json

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -27,7 +26,6 @@ using engine::TetMesh;
 using engine::Vec3;
 using json = nlohmann::json;
 using detail::formatNumber;
-using detail::lowerExtension;
 // The value readers (scene_file_json.hpp).
 using scene_json::array;
 using scene_json::BadValue;
@@ -189,7 +187,7 @@ class SceneParser {
     only("region_array", "file");
     if (o.has("nodes")) return inlineMesh(o);
     if (o.has("box")) return boxMesh(o["box"], o.path("box"));
-    return fileMesh(o);
+    return scene_json::meshFromFile(o, baseDir_);
   }
 
   TetMesh inlineMesh(const Object& o) {
@@ -234,29 +232,6 @@ class SceneParser {
     TetMesh m = engine::makeBoxTetMesh(size, cells, origin);
     if (Status st = m.validate(); !st) fail(path, st.error());
     return m;
-  }
-
-  TetMesh fileMesh(const Object& o) {
-    const json& f = o["file"];
-    if (!f.is_string() || f.get<std::string>().empty())
-      fail(o.path("file"), "must be a file name, got " + describe(f));
-    std::filesystem::path p(f.get<std::string>());
-    if (p.is_relative() && !baseDir_.empty()) p = std::filesystem::path(baseDir_) / p;
-    const double scale = optionalNumber(o, "scale", 1.0, Bound::Positive);
-    const std::string ext = lowerExtension(p.string());
-    if (ext != ".msh" && ext != ".vtu")
-      fail(o.path("file"), "unknown mesh file type '" + ext + "' (supported: .msh, .vtu)");
-    std::string regionArray;
-    if (o.has("region_array")) {
-      const json& r = o["region_array"];
-      if (ext != ".vtu") fail(o.path("region_array"), "is only used by .vtu files");
-      if (!r.is_string() || r.get<std::string>().empty())
-        fail(o.path("region_array"), "must be a cell array name, got " + describe(r));
-      regionArray = r.get<std::string>();
-    }
-    auto m = ext == ".msh" ? readGmshTetMesh(p.string(), scale) : readVtuTetMesh(p.string(), scale, regionArray);
-    if (!m) fail(o.path("file"), m.error());
-    return std::move(*m);
   }
 
   static int regionCount(const TetMesh& m) {
