@@ -49,6 +49,9 @@ void addCase(nlohmann::json& j, const CommandScenario& s) {
                 {"nodes", s.fromCase->nodes},
                 {"markers", s.fromCase->markers},
                 {"supports", s.fromCase->supports}};
+  if (s.fromCase->plantCase.empty()) return;
+  j["plant_case"] = s.fromCase->plantCase;
+  j["plant_model"] = {{"tets", s.fromCase->plantTets}, {"nodes", s.fromCase->plantNodes}};
 }
 
 bool writeTimeSeries(const engine::ClosedLoopReport& r, const std::filesystem::path& file) {
@@ -78,9 +81,19 @@ engine::Result<CommandScenario> loadCommandScenario(const ParsedArgs& args) {
     auto s = io::caseScenario(*c);
     if (!s) return engine::makeError(*path + ": " + s.error());
     out.scenario = std::move(s).value();
+    if (const auto plantPath = args.value("plant-case")) {
+      auto pc = io::openCase(*plantPath);
+      if (!pc) return engine::makeError(pc.error());
+      if (auto st = io::setPlantCase(out.scenario, *pc); !st) return engine::makeError(*plantPath + ": " + st.error());
+    }
     CommandScenario::CaseModelCounts counts;
     counts.path = *path;
-    if (const auto& g = out.scenario.plant.geometry) {
+    if (const auto plantPath = args.value("plant-case"); plantPath && out.scenario.plant.geometry) {
+      counts.plantCase = *plantPath;
+      counts.plantTets = out.scenario.plant.geometry->mesh.tetCount();
+      counts.plantNodes = out.scenario.plant.geometry->mesh.nodeCount();
+    }
+    if (const auto& g = out.scenario.controller.geometry) {
       counts.tets = g->mesh.tetCount();
       counts.nodes = g->mesh.nodeCount();
       counts.markers = static_cast<int>(g->markers.size());
@@ -104,6 +117,10 @@ Command insertCommand() {
                 "instead of --scenario: a planned case (needlesteer-cli plan, or the GUI's), run on its own mesh, "
                 "supports, markers, needle and trajectory",
                 "CASE"},
+               {"plant-case", true, false,
+                "with --case: the plant on this case's model (the same scan planned with another mesh), the "
+                "controller on --case's: a plant that is not the controller's twin",
+                "CASE"},
                {"plant", true, true, "set a plant parameter, e.g. tissue.E=1300", "KEY=VALUE"},
                {"controller", true, true, "set a controller parameter, e.g. tissue.E=1040", "KEY=VALUE"},
                {"set", true, true, "set a scenario key, e.g. loop.mode=threaded, max_commands=500 (model keys apply to both)", "KEY=VALUE"},
@@ -113,6 +130,7 @@ Command insertCommand() {
   c.run = [](const ParsedArgs& args) {
     if (args.has("case") && args.has("scenario")) return usageError("insert", "--case and --scenario exclude each other");
     if (args.has("case") && args.value("case")->empty()) return usageError("insert", "--case needs a case folder");
+    if (args.has("plant-case") && !args.has("case")) return usageError("insert", "--plant-case needs --case");
     auto loaded = loadCommandScenario(args);
     if (!loaded) return commandFailure("insert", loaded.error());
     engine::Scenario* scenario = &loaded->scenario;

@@ -41,7 +41,9 @@ struct CommandScenario {
   engine::Scenario scenario;
   struct CaseModelCounts {
     std::string path;
-    int tets = 0, nodes = 0, markers = 0, supports = 0;
+    int tets = 0, nodes = 0, markers = 0, supports = 0;  // the controller's model
+    std::string plantCase;                               // insert --plant-case: the plant's case ...
+    int plantTets = 0, plantNodes = 0;                   // ... and the size of its mesh
   };
   std::optional<CaseModelCounts> fromCase;
 };

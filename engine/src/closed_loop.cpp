@@ -126,6 +126,19 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     m.stepLength = *v;
     return {};
   }
+  if (key == "contact.normal") {
+    if (value == "facet") m.smoothContactNormal = false;
+    else if (value == "smooth") m.smoothContactNormal = true;
+    else return badValue(key, value, "must be facet or smooth");
+    return {};
+  }
+  if (key == "solver.fast_step_limit") {
+    auto v = parseNumber(key, value);
+    if (!v) return makeError(v.error());
+    if (!(*v >= 0)) return badValue(key, value, "must be >= 0 (m; 0: off)");
+    m.fastStepLimit = *v;
+    return {};
+  }
   if (key == "solver.max_step_move") {
     auto v = parseNumber(key, value);
     if (!v) return makeError(v.error());
@@ -274,6 +287,8 @@ SceneDescription sceneDescription(const ModelParameters& m) {
   d.tissueSolver = m.solver;
   d.stepLength = m.stepLength;
   d.maxStepMove = m.maxStepMove;
+  d.fastStepLimit = m.fastStepLimit;
+  d.insertion.smoothNormal = m.smoothContactNormal;
   return d;
 }
 

@@ -32,6 +32,29 @@ Status InsertionParameters::validate() const {
   return {};
 }
 
+NeedleInsertion::NeedleInsertion(std::vector<std::array<int, 4>> tets, std::vector<std::array<int, 3>> surface,
+                                 InsertionParameters params, const Eigen::Matrix3Xd& rest)
+    : tets_(std::move(tets), rest), surface_(std::move(surface), rest), params_(params) {
+  nodeTriangles_.resize(static_cast<size_t>(rest.cols()));
+  const auto& triangles = surface_.triangles();
+  for (size_t t = 0; t < triangles.size(); ++t)
+    for (int n : triangles[t]) nodeTriangles_[static_cast<size_t>(n)].push_back(static_cast<int>(t));
+}
+
+Vec3 NeedleInsertion::smoothNormal(const SurfacePoint& q, const Eigen::Matrix3Xd& x) const {
+  const auto& triangles = surface_.triangles();
+  Vec3 n = Vec3::Zero();
+  for (int k = 0; k < 3; ++k) {
+    Vec3 nodeNormal = Vec3::Zero();
+    for (int t : nodeTriangles_[static_cast<size_t>(q.nodes[static_cast<size_t>(k)])]) {
+      const auto& tri = triangles[static_cast<size_t>(t)];
+      nodeNormal += (x.col(tri[1]) - x.col(tri[0])).cross(x.col(tri[2]) - x.col(tri[0]));  // 2 × area × normal
+    }
+    n += q.weights[static_cast<size_t>(k)] * nodeNormal.normalized();
+  }
+  return n.allFinite() && n.norm() > 0 ? Vec3(n.normalized()) : q.normal;
+}
+
 ShaftPoint NeedleInsertion::projectOnShaft(const CorotationalBeamModel& needle, const Vec3& p) {
   ShaftPoint best;
   double bestDistance = std::numeric_limits<double>::infinity();
@@ -60,10 +83,11 @@ void NeedleInsertion::defineContact(ConstraintRows& rows, const ConstraintContex
   surface_.refit(ctx.tissue);  // the tissue has moved since the last step
   auto closest = surface_.closest(ctx.tissue, ctx.needle.tipPosition());
   if (!closest) return;
-  const Vec3 n = closest->normal;
+  const Vec3 n = params_.smoothNormal ? smoothNormal(*closest, ctx.tissue) : closest->normal;
   const double gap = n.dot(ctx.needle.tipPosition() - closest->point);
   if (gap > params_.contactDistance || gap < -params_.contactDistance) return;
   contact_ = *closest;
+  contact_.normal = n;
   const auto [t1, t2] = orthonormalPair(n);
   contactRow_ = rows.beginBlock(ConstraintLaw::UnilateralFriction, 3, params_.surfaceFriction);
   Vec3 surfaceFree = Vec3::Zero();

@@ -27,6 +27,7 @@ Result<Scene> Scene::create(SceneDescription d) {
     return makeError("tissue_regularisation (k_v) must be >= 0");
   if (!(d.stepLength > 0 && d.stepLength <= 1)) return makeError("step_length must be in (0, 1]");
   if (!std::isfinite(d.maxStepMove) || d.maxStepMove < 0) return makeError("max_step_move must be >= 0");
+  if (!std::isfinite(d.fastStepLimit) || d.fastStepLimit < 0) return makeError("fast_step_limit must be >= 0");
 
   Scene s;
   s.tissue_ = std::make_unique<TissueSystem>(std::move(*tissue));
@@ -42,6 +43,7 @@ Result<Scene> Scene::create(SceneDescription d) {
   s.pairing_ = d.markerPairing;
   s.stepLength_ = d.stepLength;
   s.maxStepMove_ = d.maxStepMove;
+  s.fastStepLimit_ = d.fastStepLimit;
   s.tissue_->setMode(d.tissueSolver);
   Eigen::AlignedBox3d box;
   for (const Vec3& p : d.mesh.nodes) box.extend(p);
@@ -131,6 +133,9 @@ Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
   };
   if (Status st = check(needleDx, 6, "needle"); !st) return st;
   if (Status st = check(tissueDx, 3, "tissue"); !st) return st;
+  if (fastStepLimit_ > 0 && tissue_->stepMode() != TissueSolverMode::exact && largest > fastStepLimit_)
+    return makeError("the fast tissue step would move a node " + std::to_string(largest * 1e3) + " mm (over " +
+                     std::to_string(fastStepLimit_ * 1e3) + " mm)");
   // The damped Newton step (SceneDescription::stepLength), shortened to maxStepMove; the increments
   // stay whole.
   double alpha = stepLength_;

@@ -56,7 +56,8 @@ foreach(_case "plan.exit2.no_out|plan;x.nrrd|--out CASE is required"
               "plan.exit2.bad_index|plan;x.nrrd;--out;${_plan_dir}/bad.nscase;--supports;indices:0,-5|'-5' is not a node index"
               "insert.exit2.case_and_scenario|insert;--case;${_plan_case};--scenario;paper|--case and --scenario exclude each other"
               "bench.exit2.case_and_scenario|bench;--case;${_plan_case};--scenario;paper|--case and --scenario exclude each other"
-              "bench.exit2.case_and_steps|bench;--case;${_plan_case};--steps;10|do not take --mode or --steps")
+              "bench.exit2.case_and_steps|bench;--case;${_plan_case};--steps;10|do not take --mode or --steps"
+              "insert.exit2.plant_case_alone|insert;--plant-case;${_plan_case}|--plant-case needs --case")
   string(REPLACE "|" ";" _parts "${_case}")
   list(GET _parts 0 _name)
   list(GET _parts -1 _expect)
@@ -65,3 +66,42 @@ foreach(_case "plan.exit2.no_out|plan;x.nrrd|--out CASE is required"
   needlesteer_cli_exit_test(cli.${_name} 2 "${_args}")
   set_tests_properties(cli.${_name} PROPERTIES PASS_REGULAR_EXPRESSION "${_expect}")
 endforeach()
+
+# End to end on phantoms other than the paper's set-up (issue 16's acceptance): phantom -> plan -> insert --case
+# reaches within the paper's figures (tip error mean <= 0.75 mm, max <= 1.2 mm, §VI). NAME|PHANTOM|PLAN: a
+# smaller, thicker foam with 4 x 3 markers and another thread, box mesher; a foam of another size and thread
+# with 5 x 3 markers lying obliquely in the scanner (12 and -10 degrees about x and y, 20 about z), CGAL mesher
+# (its faceted surface is where the tip used to slide in without a puncture).
+set(_bounds "status=reached|mean_error_mm<=0.75|max_error_mm<=1.2")
+foreach(_case "thick_box|--size~100x50x15~--markers~4x3~--thread~60,5|--box"
+              "oblique_cgal|--size~110x55x12~--markers~5x3~--thread~70,-6~--pose~12,-10,20|--target-tets~10000")
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _name)
+  list(GET _parts 1 _phantom_args)
+  list(GET _parts 2 _plan_args)
+  string(REPLACE "~" ";" _phantom_args "${_phantom_args}")
+  string(REPLACE "~" ";" _plan_args "${_plan_args}")
+  set(_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_e2e_${_name})
+  add_test(NAME cli.e2e.${_name}.phantom COMMAND ${_cli} phantom --out ${_dir}/ct --format nrrd ${_phantom_args})
+  set_tests_properties(cli.e2e.${_name}.phantom PROPERTIES LABELS unit FIXTURES_SETUP cli_e2e_${_name}_ct)
+  add_test(NAME cli.e2e.${_name}.plan COMMAND ${_cli} plan ${_dir}/ct/phantom.nrrd --out ${_dir}/case.nscase ${_plan_args})
+  set_tests_properties(cli.e2e.${_name}.plan PROPERTIES LABELS unit FIXTURES_REQUIRED cli_e2e_${_name}_ct
+    FIXTURES_SETUP cli_e2e_${_name}_case)
+  add_test(NAME cli.e2e.${_name}.insert COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+    "-DARGS=insert;--case;${_dir}/case.nscase;--out;${_dir}/run;--json" "-DCHECKS=${_bounds}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json_bounds.cmake)
+  set_tests_properties(cli.e2e.${_name}.insert PROPERTIES LABELS unit FIXTURES_REQUIRED cli_e2e_${_name}_case
+    ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+endforeach()
+# A plant that is not the controller's twin: the paper's phantom planned by CGAL (about 10 000 tetrahedra, 4
+# times the box's 2592) as the plant, the box plan of cli.plan.box as the controller. It must reach; its
+# errors are the first measure of the loop against a model other than its own (docs/validation.md).
+set(_pair_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_plant_case)
+add_test(NAME cli.plant_case.plan COMMAND ${_cli} plan ${_phantom_dir}/phantom.nrrd --out ${_pair_dir}/cgal.nscase --target-tets 10000)
+set_tests_properties(cli.plant_case.plan PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom FIXTURES_SETUP cli_plant_case)
+add_test(NAME cli.plant_case.insert COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+  "-DARGS=insert;--case;${_plan_case};--plant-case;${_pair_dir}/cgal.nscase;--out;${_pair_dir}/run;--json"
+  "-DCHECKS=status=reached|model.tets=2592|plant_model.tets>=3*model.tets"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json_bounds.cmake)
+set_tests_properties(cli.plant_case.insert PROPERTIES LABELS unit FIXTURES_REQUIRED "cli_plan;cli_plant_case"
+  ENVIRONMENT "OPENBLAS_NUM_THREADS=1")

@@ -131,6 +131,43 @@ TEST(PlanCase, ThePlannedCaseRunsAsAScenarioAndSurvivesItsFile) {
   EXPECT_EQ(firstDifference(*opened, c), "");
 }
 
+// The controller's path starts 1 mm of arc length inside the foam, as the paper's does (its path starts at
+// x = 1 mm): the phantom's thread enters the x = 0 face at right angles, so the start is 1 mm from that
+// face. (It used to be the next curve sample at or past 1 mm: 1.95 mm in, on a curve sampled every 0.98 mm.)
+TEST(PlanCase, TheControllersPathStartsOneMillimetreInside) {
+  const Planned& p = boxPlan();
+  ASSERT_TRUE(p.plan.ok()) << p.plan.error();
+  auto scenario = caseScenario(p.plan->plannedCase);
+  ASSERT_TRUE(scenario.ok()) << scenario.error();
+  ASSERT_GE(scenario->trajectory.size(), 2u);
+  EXPECT_NEAR(scenario->trajectory.front().x() * 1e3, paperPhantom().truth.foamMin[0] + 1.0, 0.02);
+}
+
+// A plant on another case's model: the same scan, another mesh; both needles start at one pose.
+TEST(PlanCase, APlantCaseGivesThePlantItsOwnModel) {
+  const Planned& p = boxPlan();
+  ASSERT_TRUE(p.plan.ok()) << p.plan.error();
+  auto scenario = caseScenario(p.plan->plannedCase);
+  ASSERT_TRUE(scenario.ok()) << scenario.error();
+  // The plant's case: the same foam meshed on finer cells.
+  CasePlanningOptions o = boxOptions();
+  o.parameters.boxCells = {48, 12, 6};
+  auto finer = planCase(paperPhantom().volume, o);
+  ASSERT_TRUE(finer.ok()) << finer.error();
+  ASSERT_TRUE(setPlantCase(*scenario, finer->plannedCase).ok());
+  ASSERT_TRUE(scenario->plant.geometry && scenario->controller.geometry);
+  EXPECT_EQ(scenario->plant.geometry->mesh.tetCount(), 8 * scenario->controller.geometry->mesh.tetCount());
+  EXPECT_EQ(scenario->plant.geometry->needleBase.position, scenario->controller.geometry->needleBase.position);
+  // Markers are paired by name: a plant case with one marker fewer is refused, naming the counts.
+  Case fewer = finer->plannedCase;
+  fewer.markers.pop_back();
+  auto again = caseScenario(p.plan->plannedCase);
+  ASSERT_TRUE(again.ok());
+  const auto st = setPlantCase(*again, fewer);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().find("24 markers, the case has 25"), std::string::npos) << st.error();
+}
+
 TEST(PlanCase, BoxMesherRefusesATiltedFoam) {
   PhantomOptions o;
   o.pose = {15.0, 10.0, 0.0};

@@ -23,6 +23,12 @@ engine::Vec3 firstDirection(const std::vector<PointMm>& curve) {
   return (metres(curve.back()) - a).normalized();
 }
 
+constexpr double kPlantStepMoveCommands = 2.0;  // the plant's step cut, in the robot's largest motion per command
+// A warped step that moves a node farther than this many of the robot's largest motions per command is
+// redone exactly (1.06 mm at the paper's 25 mm/s and 94 Hz; 1 and 2 mm gave the same outcome on the CGAL
+// meshes of docs/validation.md).
+constexpr double kFastStepLimitCommands = 4.0;
+
 constexpr double kEntryOutsideMm = 2.0;  // the thread's entry on the segmented surface, outside the mesh's facets
 // The controller's path starts this far inside the foam, as the paper's does (1 mm): a target on the
 // surface itself moves with the surface that the tip indents before the puncture, and holds the tip
@@ -62,14 +68,26 @@ engine::Result<std::vector<PointMm>> insidePath(const Case& c) {
                                "): keep the path inside the foam");
     }
   }
-  // From kPathStartDepthMm of arc length past the first point inside (keeping at least two points).
+  // From exactly kPathStartDepthMm of arc length past the first point inside (interpolated on the
+  // segment that crosses it: the curve is sampled every ~1 mm, and starting at the next sample instead
+  // put the start ~2 mm in, which doubled the depth the tip lags at the puncture), keeping at least two
+  // points.
   double along = 0.0;
-  std::size_t start = first;
-  while (start + 2 < curve.size() && along < kPathStartDepthMm) {
-    along += (metres(curve[start + 1]) - metres(curve[start])).norm() / kMmToM;
-    ++start;
+  for (std::size_t i = first; i + 1 < curve.size(); ++i) {
+    const engine::Vec3 a = metres(curve[i]), b = metres(curve[i + 1]);
+    const double len = (b - a).norm() / kMmToM;
+    if (along + len < kPathStartDepthMm) {
+      along += len;
+      continue;
+    }
+    if (i + 2 >= curve.size()) break;  // too short to cut: the last segment stays whole
+    const double t = len > 0 ? (kPathStartDepthMm - along) / len : 0.0;
+    const engine::Vec3 s = (a + t * (b - a)) / kMmToM;
+    std::vector<PointMm> out{PointMm{s.x(), s.y(), s.z()}};
+    out.insert(out.end(), curve.begin() + static_cast<std::ptrdiff_t>(i + 1), curve.end());
+    return out;
   }
-  return std::vector<PointMm>(curve.begin() + static_cast<std::ptrdiff_t>(start), curve.end());
+  return std::vector<PointMm>(curve.begin() + static_cast<std::ptrdiff_t>(first), curve.end());
 }
 
 }  // namespace
@@ -117,7 +135,19 @@ engine::Result<engine::Scenario> caseScenario(const Case& c) {
     scenario.obstacle.radius = o.radius * kMmToM;
   }
   scenario.maxCommands = c.parameters.maxCommands;
+  // The plant's steps are cut to twice the robot's largest motion per command (a line search on the
+  // displacement, SceneDescription::maxStepMove; equilibria unchanged). The one linearised step per
+  // command can fall into a step-to-step oscillation that the plant, standing for a real foam, must not
+  // have: on a 100 × 50 × 15 mm foam the tip swung 6 mm from command to command at 34 mm depth under
+  // 0.25 mm moves of the robot, and the loop ended stuck; with the cut it reached (docs/validation.md).
+  // The controller's model keeps whole steps: its J is the derivative of the step it predicts with.
+  const double commandMove = scenario.maxSpeed * engine::InverseControllerSettings{}.period;  // [m]
+  scenario.plant.maxStepMove = kPlantStepMoveCommands * commandMove;
   for (engine::ModelParameters* m : {&scenario.plant, &scenario.controller}) {
+    // A case's mesh is any mesh: its surface faceted (InsertionParameters::smoothNormal), its foam
+    // dragged far from the warped solver's rest tangent (SceneDescription::fastStepLimit).
+    m->smoothContactNormal = true;
+    m->fastStepLimit = kFastStepLimitCommands * commandMove;
     m->tissueE = c.parameters.tissueE;
     m->tissueNu = c.parameters.tissueNu;
     m->muN = c.parameters.muN;
@@ -125,6 +155,33 @@ engine::Result<engine::Scenario> caseScenario(const Case& c) {
     m->geometry = *geometry;
   }
   return scenario;
+}
+
+engine::Status setPlantCase(engine::Scenario& scenario, const Case& plantCase) {
+  if (!scenario.controller.geometry) return engine::makeError("the scenario has no case model to pair a plant case with");
+  auto plant = caseModelGeometry(plantCase);
+  if (!plant) return engine::makeError("plant case: " + plant.error());
+  const engine::ModelGeometry& c = *scenario.controller.geometry;
+  const engine::ModelGeometry& p = **plant;
+  if (p.markers.size() != c.markers.size()) {
+    return engine::makeError("plant case: " + std::to_string(p.markers.size()) + " markers, the case has " +
+                             std::to_string(c.markers.size()) + " (they are paired by name M0, M1, ...)");
+  }
+  const engine::Vec3 axis = c.needleBase.orientation * engine::Vec3::UnitX();
+  const engine::Pose start = axis.dot(p.needleBase.position - c.needleBase.position) < 0 ? p.needleBase : c.needleBase;
+  auto rebuilt = [&start](const engine::ModelGeometry& g) {
+    engine::ModelGeometry copy = g;
+    copy.embeddedMarkers.clear();
+    copy.needleBase = start;
+    return engine::makeModelGeometry(std::move(copy));
+  };
+  auto controller = rebuilt(c);
+  if (!controller) return engine::makeError("the case with the plant case's start: " + controller.error());
+  auto plantModel = rebuilt(p);
+  if (!plantModel) return engine::makeError("plant case: " + plantModel.error());
+  scenario.controller.geometry = std::move(*controller);
+  scenario.plant.geometry = std::move(*plantModel);
+  return {};
 }
 
 }  // namespace needlesteer::io

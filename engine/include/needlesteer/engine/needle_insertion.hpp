@@ -32,6 +32,14 @@ struct InsertionParameters {
   // paper: d_n = 7 mm shaft max 1.29 -> 0.68 mm; 1 and 2 mm gave a max tip error of 1.41 and 1.08 mm
   // with the controller's E 20 % low, 3 mm 1.00 mm (tests/engine/closed_loop_test.cpp).
   double activationLength = 3e-3;
+  // The normal of the tip's contact before the puncture: the normal of the closest surface triangle
+  // (false, the paper's box, whose entry face is one plane), or the surface's normal interpolated from its
+  // nodes' normals (true, NeedleInsertion::smoothNormal). On a faceted surface (a CGAL mesh of a segmented
+  // foam) the tip indents a small triangle near one of its nodes: the triangle tilts under it and the tip
+  // slides down its facet and off it into the foam with no puncture (the contact force reached 0.011 N of
+  // p_f = 0.02 N on the paper's set-up meshed by CGAL); on the interpolated normal, which turns smoothly
+  // from facet to facet, it stays on the surface and punctures it at p_f (docs/validation.md).
+  bool smoothNormal = false;
   Status validate() const;
 };
 
@@ -47,8 +55,7 @@ class NeedleInsertion {
  public:
   // rest: the tissue's rest positions, where the spatial indices are built (refitted before each query).
   NeedleInsertion(std::vector<std::array<int, 4>> tets, std::vector<std::array<int, 3>> surface,
-                  InsertionParameters params, const Eigen::Matrix3Xd& rest)
-      : tets_(std::move(tets), rest), surface_(std::move(surface), rest), params_(params) {}
+                  InsertionParameters params, const Eigen::Matrix3Xd& rest);
 
   const InsertionParameters& parameters() const { return params_; }
   void setParameters(const InsertionParameters& p) { params_ = p; }
@@ -76,6 +83,10 @@ class NeedleInsertion {
   }
 
   static ShaftPoint projectOnShaft(const CorotationalBeamModel& needle, const Vec3& p);
+  // The surface's normal at a point of it, interpolated by the point's weights from its three nodes'
+  // normals, each the area-weighted mean of the normals of the surface triangles around the node, in the
+  // configuration x (the triangle's own normal where that is degenerate).
+  Vec3 smoothNormal(const SurfacePoint& q, const Eigen::Matrix3Xd& x) const;
 
  private:
   void defineContact(ConstraintRows& rows, const ConstraintContext& ctx);
@@ -84,6 +95,7 @@ class NeedleInsertion {
 
   TetLocator tets_;
   SurfaceLocator surface_;
+  std::vector<std::vector<int>> nodeTriangles_;  // per tissue node: the surface triangles around it
   InsertionParameters params_;
   bool punctured_ = false;
   std::vector<EmbeddedPoint> points_;

@@ -49,6 +49,12 @@ struct SceneDescription {
   // does not damp. Equilibria are unchanged. With it, only an increment longer than the scene itself
   // is refused as a blow-up (else a tenth of it). 0: off.
   double maxStepMove = 0.0;
+  // > 0 [m]: a step of a fast tissue solver (warped) whose increment would move some node by more than
+  // this, before the step length, is rolled back and redone with the exact tangent (as a failed fast step
+  // is, Scene::step). The warped tangent R̄ A₀ R̄ᵀ drifts from the true one where the foam is dragged and
+  // turned far; on a CGAL mesh of the paper's set-up its steps grew into a divergence at 37 mm depth
+  // (a node moving 14 mm in one step) that the exact retry of that step could no longer undo. 0: off.
+  double fastStepLimit = 0.0;
   GaussSeidelSettings solver{};
   // exact is the reference and the default. warped is ~8x faster per step; on the paper's scene the
   // needle stays within 0.025 mm of exact but tissue points lag by up to 0.12 mm under 10 mm of
@@ -160,6 +166,7 @@ class Scene {
   int baseRow_ = 0;
   double stepLength_ = 1.0;
   double maxStepMove_ = 0.0;
+  double fastStepLimit_ = 0.0;
   double appliedFraction_ = 1.0;  // of the last corrective motion
   Eigen::VectorXd needleDx_, tissueDx_;  // the last step's whole increments
   int observationRow_ = 0;

@@ -46,6 +46,7 @@ class TissueSystem {
   // Runs the next step with the exact solver whatever the mode (the fallback after a failed fast step);
   // the rest factorisation and the cached columns of the fast modes are kept.
   void useExactForNextStep() { exactOnce_ = true; }
+  TissueSolverMode stepMode() const { return activeMode_; }  // the mode the current step runs in
 
   // Free motion (eq. 17 with λ = 0): rotations, then x_free = A_v⁻¹ (f_e + f_ext).
   Status freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree);

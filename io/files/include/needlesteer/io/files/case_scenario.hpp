@@ -20,4 +20,12 @@ engine::Result<std::shared_ptr<const engine::ModelGeometry>> caseModelGeometry(c
 
 engine::Result<engine::Scenario> caseScenario(const Case& c);
 
+// A plant that is not the controller's twin: the plant of `scenario` (made by caseScenario) on the model
+// of `plantCase`, a case planned on the same scan with another mesh (another mesher or size), its own
+// supports and markers; the controller keeps its model. The robot is one: both needles start at the same
+// pose, the one of the two cases' starts that lies farther back along the insertion, so that neither tip
+// starts inside its mesh. An error when the plant case has no model, when its markers are not as many as
+// the controller's (they are paired by name), or when a start is refused.
+engine::Status setPlantCase(engine::Scenario& scenario, const Case& plantCase);
+
 }  // namespace needlesteer::io
