@@ -482,6 +482,14 @@
 <context>
     <name>needlesteer::ui::MainWindow</name>
     <message>
+        <source>the trajectory changed</source>
+        <translation>la trajectoire a changé</translation>
+    </message>
+    <message>
+        <source>the mesh changed</source>
+        <translation>le maillage a changé</translation>
+    </message>
+    <message>
         <source>&amp;About NeedleSteer</source>
         <translation>À &amp;propos de NeedleSteer</translation>
     </message>
@@ -903,6 +911,10 @@
 </context>
 <context>
     <name>needlesteer::ui::PlanPanel</name>
+    <message>
+        <source>&lt;span style=&apos;color:#c00&apos;&gt;&lt;b&gt;Out of date:&lt;/b&gt; %1 since this dry run; run it again.&lt;/span&gt;&lt;br&gt;&lt;span style=&apos;color:#888&apos;&gt;%2&lt;/span&gt;</source>
+        <translation>&lt;span style=&apos;color:#c00&apos;&gt;&lt;b&gt;Périmé :&lt;/b&gt; %1 depuis cet essai à blanc ; relancez-le.&lt;/span&gt;&lt;br&gt;&lt;span style=&apos;color:#888&apos;&gt;%2&lt;/span&gt;</translation>
+    </message>
     <message>
         <source>Trajectory from the thread</source>
         <translation>Trajectoire issue du fil</translation>

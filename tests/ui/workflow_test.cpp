@@ -193,6 +193,7 @@ class WorkflowTest : public QObject {
     QVERIFY2(w.lastError().isEmpty(), qPrintable(w.lastError()));
     const QString dry = w.planPanel()->dryRunLabel()->text();
     QVERIFY2(dry.contains(QStringLiteral("after 5 commands")) && dry.contains(QStringLiteral("tip error")), qPrintable(dry));
+    QVERIFY(!w.planPanel()->dryRunOutOfDate());
 
     // Save, reopen in another window: the same case, field by field.
     QVERIFY(w.document()->isDirty());
@@ -215,6 +216,17 @@ class WorkflowTest : public QObject {
     QVERIFY(!w2.openCaseFrom(tmp_.filePath(QStringLiteral("nowhere.nscase"))));
     QVERIFY2(w2.lastError().contains(QStringLiteral("nowhere.nscase")), qPrintable(w2.lastError()));
     QVERIFY(w2.document()->data() == w.document()->data());
+
+    // The trajectory changed after the dry run: its result is marked out of date, and kept.
+    std::vector<io::PointMm> moved = w.document()->data().trajectory.controlPoints;
+    moved.back()[1] += 1.0;
+    w.document()->applyControlPoints(moved, io::TrajectorySource::Manual);
+    QVERIFY(w.planPanel()->dryRunOutOfDate());
+    const QString stale = w.planPanel()->dryRunLabel()->text();
+    QVERIFY2(stale.contains(QStringLiteral("Out of date")) && stale.contains(QStringLiteral("trajectory changed")) &&
+                 stale.contains(QStringLiteral("after 5 commands")),
+             qPrintable(stale));
+    QVERIFY(w.planPanel()->grab().toImage().save(outputDir() + QStringLiteral("/plan-dry-run-out-of-date.png")));
   }
 
   void dicomFolderListsItsSeriesAndImportsOne() {

@@ -268,12 +268,14 @@ void MainWindow::connectDocument() {
     refreshSteps();
   });
   connect(document_, &CaseDocument::meshChanged, this, [this] {
+    planPanel_->markDryRunOutOfDate(tr("the mesh changed"));
     meshPanel_->setParameters(document_->data().parameters);
     meshPanel_->showQuality(document_->meshQuality() ? &*document_->meshQuality() : nullptr);
     refreshScene();
     refreshSteps();
   });
   connect(document_, &CaseDocument::trajectoryChanged, this, [this] {
+    planPanel_->markDryRunOutOfDate(tr("the trajectory changed"));
     refreshTrajectory();
     refreshSteps();
   });

@@ -124,7 +124,19 @@ void PlanPanel::showTrajectory(const io::Case& c, const io::TrajectoryMetrics& m
   arcLabel_->setText(tr("%1 mm").arg(arcPosition(), 0, 'f', 1));
 }
 
-void PlanPanel::setDryRunResult(const QString& html) { dryRunResult_->setText(html); }
+void PlanPanel::setDryRunResult(const QString& html) {
+  dryRunHtml_ = html;
+  dryRunOutOfDate_ = false;
+  dryRunResult_->setText(html);
+}
+
+void PlanPanel::markDryRunOutOfDate(const QString& why) {
+  if (dryRunHtml_.isEmpty() || dryRunOutOfDate_) return;
+  dryRunOutOfDate_ = true;
+  dryRunResult_->setText(tr("<span style='color:#c00'><b>Out of date:</b> %1 since this dry run; run it again.</span><br>"
+                            "<span style='color:#888'>%2</span>")
+                             .arg(why, dryRunHtml_));
+}
 
 int PlanPanel::selectedPoint() const {
   const auto rows = table_->selectionModel()->selectedRows();

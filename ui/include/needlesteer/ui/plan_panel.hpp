@@ -20,6 +20,10 @@ class PlanPanel : public QWidget {
 
   void showTrajectory(const io::Case& c, const io::TrajectoryMetrics& metrics);
   void setDryRunResult(const QString& html);
+  // The case changed since the dry run shown (`why`: what changed): its result is kept, greyed, under a
+  // notice to run it again. Nothing happens when no result is shown.
+  void markDryRunOutOfDate(const QString& why);
+  bool dryRunOutOfDate() const { return dryRunOutOfDate_; }
   int selectedPoint() const;
   void selectPoint(int index);
   bool placementMode() const;
@@ -51,6 +55,8 @@ class PlanPanel : public QWidget {
   QTableWidget* table_ = nullptr;
   QLabel* metrics_ = nullptr;
   QLabel* dryRunResult_ = nullptr;
+  QString dryRunHtml_;  // the result shown, as it came
+  bool dryRunOutOfDate_ = false;
   QSlider* arc_ = nullptr;
   QLabel* arcLabel_ = nullptr;
   double length_ = 0.0;
