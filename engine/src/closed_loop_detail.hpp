@@ -139,7 +139,8 @@ struct Loop {
     rep.meanError /= std::max(inside, 1);
     // A tip inside the foam that never punctured it went through the surface without the contact (a
     // surface the contact did not catch): no insertion was simulated, whatever the controller concluded.
-    if (inside == 0 && rep.status != "cancelled" &&
+    // A tip still pressing the surface (its contact active) is not inside, however deep the dimple.
+    if (inside == 0 && rep.status != "cancelled" && plant->insertion().contactForce() <= 0 &&
         locatePoint(plantDesc.mesh.tets, plant->tissue().positions(), plant->needle().tipPosition(), 1e-9)) {
       rep.status = "failed";
       rep.message = "the needle's tip is inside the foam but never punctured its surface (the tip-surface contact "

@@ -273,6 +273,12 @@ void InverseController::updateStatus(CommandReport& rep) {
   rep.trajectoryDistance = proj.distance;
   rep.tipDistance = objective().head<3>().norm();
   rep.c = c_;
+  // Before its puncture the tip presses the surface, which gives way: that is no depth yet, and no stall
+  // (on a finely meshed foam the point load indents it 5 mm and more before its force reaches p_f).
+  if (!scene_->insertion().punctured()) {
+    windowStart_ = sinceAdvance_;
+    windowDepth_ = rep.depth;
+  }
   if (c_ >= 1.0 && rep.tipDistance < settings_.reachTolerance) {
     status_ = ControllerStatus::reached;
   } else if (sinceAdvance_ >= settings_.maxStalledCommands) {

@@ -105,3 +105,15 @@ add_test(NAME cli.plant_case.insert COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json_bounds.cmake)
 set_tests_properties(cli.plant_case.insert PROPERTIES LABELS unit FIXTURES_REQUIRED "cli_plan;cli_plant_case"
   ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+# A real mesh's size (issue 16: 25 000 tetrahedra must run): the paper's phantom meshed by CGAL on about
+# 25 500 tetrahedra. Its point load indents the entry face 5 mm before the force reaches p_f; that is no
+# stall of the insertion (the controller's stall detection starts at the puncture). It must reach; its errors
+# are not yet the paper's figures on every such mesh (docs/validation.md), so they are reported, not bounded.
+set(_big_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_plan_25k)
+add_test(NAME cli.e2e.cgal_25k.plan COMMAND ${_cli} plan ${_phantom_dir}/phantom.nrrd --out ${_big_dir}/case.nscase --target-tets 27000)
+set_tests_properties(cli.e2e.cgal_25k.plan PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom FIXTURES_SETUP cli_plan_25k)
+add_test(NAME cli.e2e.cgal_25k.insert COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+  "-DARGS=insert;--case;${_big_dir}/case.nscase;--out;${_big_dir}/run;--json"
+  "-DCHECKS=status=reached|model.tets>=25000" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json_bounds.cmake)
+set_tests_properties(cli.e2e.cgal_25k.insert PROPERTIES LABELS unit FIXTURES_REQUIRED cli_plan_25k
+  ENVIRONMENT "OPENBLAS_NUM_THREADS=1" TIMEOUT 900)
