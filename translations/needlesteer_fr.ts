@@ -482,6 +482,10 @@
 <context>
     <name>needlesteer::ui::MainWindow</name>
     <message>
+        <source>the supports changed</source>
+        <translation>les appuis ont changé</translation>
+    </message>
+    <message>
         <source>the trajectory changed</source>
         <translation>la trajectoire a changé</translation>
     </message>
@@ -911,6 +915,58 @@
 </context>
 <context>
     <name>needlesteer::ui::PlanPanel</name>
+    <message>
+        <source>&lt;span style=&apos;color:#c00&apos;&gt;%1&lt;/span&gt;</source>
+        <translation>&lt;span style=&apos;color:#c00&apos;&gt;%1&lt;/span&gt;</translation>
+    </message>
+    <message>
+        <source>%1 nodes fixed, in orange in the 3D view.</source>
+        <translation>%1 nœuds fixés, en orange dans la vue 3D.</translation>
+    </message>
+    <message>
+        <source>1 node fixed, in orange in the 3D view.</source>
+        <translation>1 nœud fixé, en orange dans la vue 3D.</translation>
+    </message>
+    <message>
+        <source>as the case file gives them (%1)</source>
+        <translation>comme le fichier du cas les donne (%1)</translation>
+    </message>
+    <message>
+        <source>its thickness + face</source>
+        <translation>sa face épaisseur +</translation>
+    </message>
+    <message>
+        <source>its thickness − face (under it)</source>
+        <translation>sa face épaisseur − (dessous)</translation>
+    </message>
+    <message>
+        <source>its width + side face</source>
+        <translation>sa face latérale largeur +</translation>
+    </message>
+    <message>
+        <source>its width − side face</source>
+        <translation>sa face latérale largeur −</translation>
+    </message>
+    <message>
+        <source>its length + end face</source>
+        <translation>sa face d&apos;extrémité longueur +</translation>
+    </message>
+    <message>
+        <source>its length − end face</source>
+        <translation>sa face d&apos;extrémité longueur −</translation>
+    </message>
+    <message>
+        <source>its corner edges (the paper&apos;s clamping)</source>
+        <translation>ses arêtes de coin (le bridage de l&apos;article)</translation>
+    </message>
+    <message>
+        <source>Where the foam is fixed in the simulations: the edges or a face of its box, named in the foam&apos;s own axes (length the longest, thickness the shortest)</source>
+        <translation>Où la mousse est fixée dans les simulations : les arêtes ou une face de sa boîte, nommées dans les axes de la mousse (la longueur la plus grande, l&apos;épaisseur la plus petite)</translation>
+    </message>
+    <message>
+        <source>Held at</source>
+        <translation>Tenue par</translation>
+    </message>
     <message>
         <source>&lt;span style=&apos;color:#c00&apos;&gt;&lt;b&gt;Out of date:&lt;/b&gt; %1 since this dry run; run it again.&lt;/span&gt;&lt;br&gt;&lt;span style=&apos;color:#888&apos;&gt;%2&lt;/span&gt;</source>
         <translation>&lt;span style=&apos;color:#c00&apos;&gt;&lt;b&gt;Périmé :&lt;/b&gt; %1 depuis cet essai à blanc ; relancez-le.&lt;/span&gt;&lt;br&gt;&lt;span style=&apos;color:#888&apos;&gt;%2&lt;/span&gt;</translation>

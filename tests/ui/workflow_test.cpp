@@ -42,6 +42,7 @@ using needlesteer::ui::test::distinctColours;
 namespace {
 
 // The trajectory's magenta (kTrajectoryColour 255, 60, 255), also when seen through the foam's surface.
+bool supportPixel(const QColor& c) { return c.red() > 200 && c.green() > 60 && c.green() < 170 && c.blue() < 70; }
 bool trajectoryPixel(const QColor& c) { return c.red() > 200 && c.blue() > 150 && c.green() < 140 && c.red() - c.green() > 80; }
 
 QString outputDir() {
@@ -182,6 +183,24 @@ class WorkflowTest : public QObject {
     const QImage inPlane = w.resliceView(0)->grabFrame();
     inPlane.save(outputDir() + QStringLiteral("/workflow_plan_inplane.png"));
     QVERIFY(countPixels(inPlane, trajectoryPixel) > 50);
+
+    // The supports: the paper's clamping by default, the 4 corner edges of the 24 x 6 x 3-cell box, 4 nodes
+    // each; then the foam held on its underside, the (24 + 1) x (6 + 1) nodes of that face, shown in orange.
+    QVERIFY2(w.planPanel()->supportsLabel()->text().contains(QStringLiteral("16 nodes fixed")),
+             qPrintable(w.planPanel()->supportsLabel()->text()));
+    QVERIFY(countPixels(w.sceneView()->grabFrame(), supportPixel) > 20);
+    QComboBox* supports = w.planPanel()->supportsBox();
+    const int underside = supports->findData(QStringLiteral("thickness-"));
+    QVERIFY(underside > 0);
+    supports->setCurrentIndex(underside);
+    emit supports->activated(underside);
+    QVERIFY(w.document()->data().model.supports.kind == engine::SupportSelector::Kind::faces);
+    QVERIFY(w.document()->data().model.supports.faces == std::vector<std::string>{"thickness-"});
+    QVERIFY2(w.planPanel()->supportsLabel()->text().contains(QStringLiteral("175 nodes fixed")),
+             qPrintable(w.planPanel()->supportsLabel()->text()));
+    const QImage held = w.sceneView()->grabFrame();
+    held.save(outputDir() + QStringLiteral("/workflow_plan_supports_underside.png"));
+    QVERIFY2(countPixels(held, supportPixel) > 200, qPrintable(QString::number(countPixels(held, supportPixel))));
 
     // The dry run of the plan (a few commands: the closed loop's set-up and first steps), in the background.
     io::CaseParameters shortRun = c.parameters;

@@ -111,6 +111,13 @@ void CaseDocument::setParameters(const io::CaseParameters& parameters) {
   setContentDirty(true);
 }
 
+void CaseDocument::setModel(const io::CaseModel& model) {
+  if (model == case_.model) return;
+  case_.model = model;
+  setContentDirty(true);
+  emit modelChanged();
+}
+
 void CaseDocument::applyControlPoints(const std::vector<io::PointMm>& points, io::TrajectorySource source) {
   case_.trajectory.controlPoints = points;
   case_.trajectory.source = points.empty() ? io::TrajectorySource::None : source;

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "needlesteer/engine/model_geometry.hpp"
 #include "needlesteer/ui/case_document.hpp"
 #include "needlesteer/ui/import_panel.hpp"
 #include "needlesteer/ui/mesh_panel.hpp"
@@ -247,6 +248,11 @@ void MainWindow::createPanels() {
     for (ResliceView* r : reslices_) r->setArcPosition(mm);
   });
   connect(planPanel_, &PlanPanel::dryRunRequested, this, &MainWindow::dryRun);
+  connect(planPanel_, &PlanPanel::supportsChosen, this, [this](const engine::SupportSelector& selector) {
+    io::CaseModel model = document_->data().model;
+    model.supports = selector;
+    document_->setModel(model);
+  });
 }
 
 void MainWindow::connectDocument() {
@@ -277,6 +283,11 @@ void MainWindow::connectDocument() {
   connect(document_, &CaseDocument::trajectoryChanged, this, [this] {
     planPanel_->markDryRunOutOfDate(tr("the trajectory changed"));
     refreshTrajectory();
+    refreshSteps();
+  });
+  connect(document_, &CaseDocument::modelChanged, this, [this] {
+    planPanel_->markDryRunOutOfDate(tr("the supports changed"));
+    refreshScene();
     refreshSteps();
   });
   connect(document_, &CaseDocument::dirtyChanged, this, [this] { refreshSteps(); });
@@ -393,8 +404,24 @@ void MainWindow::refreshScene() {
     sceneView_->showVolume(document_->volume());
   }
   if (!c.markers.empty()) sceneView_->showMarkers(toEigen(c.markers));
+  if (c.mesh) showSupports(meshStep || currentStep_ == Step::Plan);
   if (c.trajectory.curve.size() >= 2) sceneView_->showTrajectory(toEigen(c.trajectory.curve), toEigen(c.trajectory.controlPoints));
   sceneView_->resetCamera();
+}
+
+// The model's supports resolved on the case's mesh: their count (or why they are unusable) in the Plan step's
+// panel and, in 3D, the fixed nodes when `inScene`.
+void MainWindow::showSupports(bool inScene) {
+  const io::Case& c = document_->data();
+  auto nodes = engine::selectSupports(*c.mesh, c.model.supports);
+  planPanel_->showSupports(c.model.supports, nodes ? static_cast<int>(nodes->size()) : 0,
+                           nodes ? QString() : QString::fromStdString(nodes.error()));
+  if (!nodes || !inScene) return;
+  const Eigen::Matrix3Xd x = c.mesh->restPositions();
+  std::vector<Eigen::Vector3d> mm;
+  mm.reserve(nodes->size());
+  for (int n : *nodes) mm.push_back(x.col(n) * 1e3);
+  sceneView_->showSupports(mm);
 }
 
 void MainWindow::refreshTrajectory() {

@@ -1,9 +1,12 @@
 #include "needlesteer/ui/plan_panel.hpp"
 
+#include <QComboBox>
 #include <QGridLayout>
+#include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QSlider>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -64,6 +67,33 @@ PlanPanel::PlanPanel(QWidget* parent) : QWidget(parent) {
   connect(arc_, &QSlider::valueChanged, this, [this] {
     arcLabel_->setText(tr("%1 mm").arg(arcPosition(), 0, 'f', 1));
     emit arcPositionChanged(arcPosition());
+  });
+
+  // The supports: where the foam is held (the model's fixed nodes, shown in orange in 3D).
+  auto* supportsRow = new QHBoxLayout;
+  supportsRow->addWidget(new QLabel(tr("Held at"), this));
+  supports_ = new QComboBox(this);
+  supports_->setToolTip(tr("Where the foam is fixed in the simulations: the edges or a face of its box, named in "
+                           "the foam's own axes (length the longest, thickness the shortest)"));
+  supports_->addItem(tr("its corner edges (the paper's clamping)"), QString());
+  for (const auto& [face, text] : {std::pair{"length-", tr("its length − end face")}, {"length+", tr("its length + end face")},
+                                   {"width-", tr("its width − side face")}, {"width+", tr("its width + side face")},
+                                   {"thickness-", tr("its thickness − face (under it)")},
+                                   {"thickness+", tr("its thickness + face")}})
+    supports_->addItem(text, QString::fromLatin1(face));
+  supportsRow->addWidget(supports_, 1);
+  layout->addLayout(supportsRow);
+  supportsInfo_ = new QLabel(this);
+  supportsInfo_->setWordWrap(true);
+  layout->addWidget(supportsInfo_);
+  connect(supports_, QOverload<int>::of(&QComboBox::activated), this, [this](int index) {
+    engine::SupportSelector s;
+    const QString face = supports_->itemData(index).toString();
+    if (!face.isEmpty()) {
+      s.kind = engine::SupportSelector::Kind::faces;
+      s.faces = {face.toStdString()};
+    }
+    emit supportsChosen(s);
   });
 
   dryRun_ = new QPushButton(tr("Dry run"), this);
@@ -128,6 +158,30 @@ void PlanPanel::setDryRunResult(const QString& html) {
   dryRunHtml_ = html;
   dryRunOutOfDate_ = false;
   dryRunResult_->setText(html);
+}
+
+void PlanPanel::showSupports(const engine::SupportSelector& selector, int nodes, const QString& error) {
+  int index = -1;
+  if (selector.kind == engine::SupportSelector::Kind::cornerEdges) {
+    index = 0;
+  } else if (selector.kind == engine::SupportSelector::Kind::faces && selector.faces.size() == 1) {
+    index = supports_->findData(QString::fromStdString(selector.faces.front()));
+  }
+  if (index < 0) {  // a selector the list does not offer (from a file): shown as it is, kept
+    const QString other = tr("as the case file gives them (%1)").arg(QString::fromLatin1(engine::toString(selector.kind)));
+    index = supports_->findData(QStringLiteral("other"));
+    if (index < 0) {
+      supports_->addItem(other, QStringLiteral("other"));
+      index = supports_->count() - 1;
+    } else {
+      supports_->setItemText(index, other);
+    }
+  }
+  const QSignalBlocker block(supports_);
+  supports_->setCurrentIndex(index);
+  supportsInfo_->setText(!error.isEmpty() ? tr("<span style='color:#c00'>%1</span>").arg(error)
+                         : nodes == 1      ? tr("1 node fixed, in orange in the 3D view.")
+                                           : tr("%1 nodes fixed, in orange in the 3D view.").arg(nodes));
 }
 
 void PlanPanel::markDryRunOutOfDate(const QString& why) {

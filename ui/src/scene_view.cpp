@@ -169,6 +169,7 @@ void SceneView::clearCase() {
   if (scalarBar_) renderer_->RemoveViewProp(scalarBar_);
   scalarBar_ = nullptr;
   setProp(markers_, nullptr);
+  setProp(supports_, nullptr);
   setProp(trajectory_, nullptr);
   setProp(controlPoints_, nullptr);
   setProp(crosshair_, nullptr);
@@ -355,6 +356,11 @@ void SceneView::showTetMesh(const engine::TetMesh& mesh, const std::vector<doubl
 
 void SceneView::showMarkers(const std::vector<Eigen::Vector3d>& mm) {
   setProp(markers_, mm.empty() ? nullptr : sphereActor(mm, kMarkerRadiusMm, labelColour(io::kLabelMarker)));
+  render();
+}
+
+void SceneView::showSupports(const std::vector<Eigen::Vector3d>& mm) {
+  setProp(supports_, mm.empty() ? nullptr : sphereActor(mm, kSupportRadiusMm, kSupportColour));
   render();
 }
 

@@ -44,6 +44,8 @@ class CaseDocument : public QObject {
   void setMesh(engine::TetMesh mesh, std::optional<io::SurfaceMesh> surface, const io::CaseParameters& parameters);
   // The parameters of the steps (thresholds, mesher, curve step, dry run); resamples the curve when its step changes.
   void setParameters(const io::CaseParameters& parameters);
+  // What the case's simulations are built from beside its mesh (supports, needle): emits modelChanged.
+  void setModel(const io::CaseModel& model);
   // What the trajectory commands call: new control points, the curve resampled, embedded in the mesh.
   void applyControlPoints(const std::vector<io::PointMm>& points, io::TrajectorySource source);
 
@@ -71,6 +73,7 @@ class CaseDocument : public QObject {
   void segmentationChanged();
   void meshChanged();
   void trajectoryChanged();
+  void modelChanged();
   void dirtyChanged(bool dirty);
   void fileChanged(const QString& path);
 

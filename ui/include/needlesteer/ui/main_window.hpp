@@ -122,6 +122,7 @@ class MainWindow : public QMainWindow {
   void refreshSteps();
   void refreshScene();
   void refreshTrajectory();
+  void showSupports(bool inScene);
   void showError(const QString& message);
   void clearError();
   void addRecentFile(const QString& path);

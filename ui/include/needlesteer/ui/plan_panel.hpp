@@ -4,6 +4,8 @@
 // along it that the resliced views show; and the dry run of the closed loop.
 #include <QWidget>
 
+class QComboBox;
+
 #include "needlesteer/io/files/case_file.hpp"
 
 class QLabel;
@@ -20,6 +22,11 @@ class PlanPanel : public QWidget {
 
   void showTrajectory(const io::Case& c, const io::TrajectoryMetrics& metrics);
   void setDryRunResult(const QString& html);
+  // The supports of the case's model: the selector shown in the list, and what it selects on the mesh (a
+  // count of nodes, or the reason it selects nothing usable).
+  void showSupports(const engine::SupportSelector& selector, int nodes, const QString& error);
+  QComboBox* supportsBox() const { return supports_; }
+  QLabel* supportsLabel() const { return supportsInfo_; }
   // The case changed since the dry run shown (`why`: what changed): its result is kept, greyed, under a
   // notice to run it again. Nothing happens when no result is shown.
   void markDryRunOutOfDate(const QString& why);
@@ -45,6 +52,7 @@ class PlanPanel : public QWidget {
   void selectionChanged(int index);
   void arcPositionChanged(double mm);
   void dryRunRequested();
+  void supportsChosen(const engine::SupportSelector& selector);
 
  private:
   QPushButton* fromThread_ = nullptr;
@@ -55,6 +63,8 @@ class PlanPanel : public QWidget {
   QTableWidget* table_ = nullptr;
   QLabel* metrics_ = nullptr;
   QLabel* dryRunResult_ = nullptr;
+  QComboBox* supports_ = nullptr;
+  QLabel* supportsInfo_ = nullptr;
   QString dryRunHtml_;  // the result shown, as it came
   bool dryRunOutOfDate_ = false;
   QSlider* arc_ = nullptr;

@@ -55,6 +55,8 @@ class SceneView : public QWidget {
   void showTetMesh(const engine::TetMesh& mesh, const std::vector<double>* perElementValue = nullptr,
                    const QString& valueName = tr("min dihedral (°)"));
   // Markers as 2 mm spheres (mm, LPS).
+  // The model's supports (its fixed nodes) [mm], as small orange spheres; empty: none shown.
+  void showSupports(const std::vector<Eigen::Vector3d>& mm);
   void showMarkers(const std::vector<Eigen::Vector3d>& mm);
   // The planned path as a tube (mm) and its control points as spheres.
   void showTrajectory(const std::vector<Eigen::Vector3d>& mm, const std::vector<Eigen::Vector3d>& controlPointsMm);
@@ -102,6 +104,7 @@ class SceneView : public QWidget {
   static constexpr double kMarkerRadiusMm = 1.0;
   static constexpr double kTrajectoryRadiusMm = 0.6;
   static constexpr double kControlPointRadiusMm = 1.5;
+  static constexpr double kSupportRadiusMm = 0.8;
 
  private:
   void render();
@@ -119,6 +122,7 @@ class SceneView : public QWidget {
   vtkSmartPointer<vtkProp> tetMesh_;
   vtkSmartPointer<vtkScalarBarActor> scalarBar_;
   vtkSmartPointer<vtkProp> markers_;
+  vtkSmartPointer<vtkProp> supports_;
   vtkSmartPointer<vtkProp> trajectory_;
   vtkSmartPointer<vtkProp> controlPoints_;
   vtkSmartPointer<vtkProp> crosshair_;

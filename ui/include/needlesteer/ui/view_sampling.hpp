@@ -56,6 +56,7 @@ SliceStack makeSliceStack(const io::Volume& volume, const Eigen::Vector3d& u, co
 inline const QColor kTrajectoryColour{255, 60, 255};  // magenta
 inline const QColor kControlPointColour{255, 230, 0};  // yellow
 inline const QColor kCrosshairColour{0, 255, 255};     // cyan
+inline const QColor kSupportColour{255, 110, 0};       // orange: the model's fixed nodes
 
 enum class Interpolation { Nearest, Linear };
 
