@@ -4,6 +4,7 @@
 
 #include "command.hpp"
 #include "needlesteer/engine/forward_benchmark.hpp"
+#include "needlesteer/engine/tissue_system.hpp"
 
 namespace needlesteer::cli {
 
@@ -86,7 +87,12 @@ int runScenarioBench(const ParsedArgs& args) {
         {"motion_space_commands_per_second", motion->commandsPerSecond},
         {"motion_space_phase_ms",
          {{"fm", motion->fm}, {"cd", motion->cd}, {"cc", motion->cc}, {"sc", motion->sc}, {"total", motion->total}}},
-        {"constraint_space_speedup", speedup}};
+        {"constraint_space_speedup", speedup},
+        // The warped solver's cache of rest columns at the end of the constraint-space run (bounded by
+        // TissueSystem::restCacheBudget).
+        {"warped_cache_mb", {{"plant", double(r.plantCacheBytes) / (1 << 20)},
+                             {"controller", double(r.controllerCacheBytes) / (1 << 20)},
+                             {"budget_each", double(engine::TissueSystem::kDefaultRestCacheBudget) / (1 << 20)}}}};
     if (loaded->fromCase) {
       out["case"] = loaded->fromCase->path;
       out["model"] = {{"tets", loaded->fromCase->tets},

@@ -137,6 +137,8 @@ struct Loop {
 
   void finish() {
     rep.meanError /= std::max(inside, 1);
+    rep.plantCacheBytes = plant->tissue().restCacheBytes();
+    rep.controllerCacheBytes = ctlScene->tissue().restCacheBytes();
     // A tip inside the foam that never punctured it went through the surface without the contact (a
     // surface the contact did not catch): no insertion was simulated, whatever the controller concluded.
     // A tip still pressing the surface (its contact active) is not inside, however deep the dimple.

@@ -15,6 +15,9 @@ Status TissueSystem::factoriseRest() {
   if (!st) return st;
   restSlot_.clear();
   slots_ = 0;
+  slotNode_.clear();
+  slotUse_.clear();
+  freeSlots_.clear();
   restActiveNodes_.clear();  // A₀ may have changed (regularisation, mode)
   gatheredActive_.clear();
   restFactorised_ = true;

@@ -128,20 +128,64 @@ void TissueSystem::rotateFromRest(Eigen::VectorXd& v) const {
   for (int n = 0; n < nodeCount(); ++n) v.segment<3>(3 * n) = nodal_[static_cast<size_t>(n)] * v.segment<3>(3 * n).eval();
 }
 
+std::size_t TissueSystem::restCacheBytes() const {
+  return restColumns_.size() * std::size_t(dofCount()) * 3 * sizeof(double);
+}
+
 void TissueSystem::ensureRestColumns(const std::vector<int>& nodes) {
+  ++useClock_;
   std::vector<int> missing;
-  for (int n : nodes)
-    if (!restSlot_.count(n)) missing.push_back(n);
+  for (int n : nodes) {
+    const auto it = restSlot_.find(n);
+    if (it == restSlot_.end()) missing.push_back(n);
+    else slotUse_[static_cast<size_t>(it->second)] = useClock_;
+  }
   if (missing.empty()) return;
-  if (restColumns_.size() > static_cast<size_t>(slots_)) restColumns_.resize(static_cast<size_t>(slots_));  // after a refactorisation
+  if (restColumns_.size() > static_cast<size_t>(slots_)) {  // after a refactorisation: all slots go
+    restColumns_.resize(static_cast<size_t>(slots_));
+    slotNode_.resize(static_cast<size_t>(slots_));
+    slotUse_.resize(static_cast<size_t>(slots_));
+    freeSlots_.clear();
+  }
+  // Over the budget: free the least recently used slots of nodes outside `nodes`, as many as needed.
+  const std::size_t perSlot = std::size_t(dofCount()) * 3 * sizeof(double);
+  if (cacheBudget_ > 0 && (restSlot_.size() + missing.size()) * perSlot > cacheBudget_) {
+    std::vector<int> sorted = nodes;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<int> candidates;
+    for (int s = 0; s < slots_; ++s) {
+      const int n = slotNode_[static_cast<size_t>(s)];
+      if (n >= 0 && !std::binary_search(sorted.begin(), sorted.end(), n)) candidates.push_back(s);
+    }
+    std::sort(candidates.begin(), candidates.end(),
+              [this](int a, int b) { return slotUse_[static_cast<size_t>(a)] < slotUse_[static_cast<size_t>(b)]; });
+    for (int s : candidates) {
+      if ((restSlot_.size() + missing.size()) * perSlot <= cacheBudget_) break;
+      restSlot_.erase(slotNode_[static_cast<size_t>(s)]);
+      slotNode_[static_cast<size_t>(s)] = -1;
+      freeSlots_.push_back(s);
+    }
+  }
   Eigen::MatrixXd e = Eigen::MatrixXd::Zero(dofCount(), 3 * Eigen::Index(missing.size())), x;
   for (size_t k = 0; k < missing.size(); ++k)
     if (!fixed_[static_cast<size_t>(missing[k])])
       for (int c = 0; c < 3; ++c) e(3 * missing[k] + c, 3 * Eigen::Index(k) + c) = 1.0;
   restChol_.solve(e, x);
   for (size_t k = 0; k < missing.size(); ++k) {
-    restColumns_.emplace_back(x.middleCols<3>(3 * Eigen::Index(k)));
-    restSlot_[missing[k]] = slots_++;
+    int slot;
+    if (!freeSlots_.empty()) {
+      slot = freeSlots_.back();
+      freeSlots_.pop_back();
+      restColumns_[static_cast<size_t>(slot)] = x.middleCols<3>(3 * Eigen::Index(k));
+    } else {
+      slot = slots_++;
+      restColumns_.emplace_back(x.middleCols<3>(3 * Eigen::Index(k)));
+      slotNode_.push_back(-1);
+      slotUse_.push_back(0);
+    }
+    slotNode_[static_cast<size_t>(slot)] = missing[k];
+    slotUse_[static_cast<size_t>(slot)] = useClock_;
+    restSlot_[missing[k]] = slot;
   }
 }
 

@@ -24,7 +24,7 @@ set_tests_properties(cli.insert.case_files PROPERTIES LABELS unit FIXTURES_REQUI
 add_test(NAME cli.bench.case COMMAND ${_cli} bench --case ${_plan_case} --commands 20 --json)
 set_tests_properties(cli.bench.case PROPERTIES LABELS unit FIXTURES_REQUIRED cli_plan ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
   PASS_REGULAR_EXPRESSION
-  "\"case\": \"[^\"]*phantom.nscase\",.*\"commands_per_second\": [0-9.e+]+,.*\"constraint_space_speedup\": [0-9.e+]+,.*\"model\": {[^}]*\"tets\": 2592[^}]*}.*\"motion_space_commands_per_second\": [0-9.e+]+,.*\"phase_ms\": {[^}]*\"cc\"[^}]*\"cd\"[^}]*\"fm\"[^}]*\"sc\"[^}]*\"total\"")
+  "\"case\": \"[^\"]*phantom.nscase\",.*\"commands_per_second\": [0-9.e+]+,.*\"constraint_space_speedup\": [0-9.e+]+,.*\"model\": {[^}]*\"tets\": 2592[^}]*}.*\"motion_space_commands_per_second\": [0-9.e+]+,.*\"phase_ms\": {[^}]*\"cc\"[^}]*\"cd\"[^}]*\"fm\"[^}]*\"sc\"[^}]*\"total\".*\"warped_cache_mb\": {[^}]*\"budget_each\": 256\.0,[^}]*\"controller\": [0-9.e+-]+,[^}]*\"plant\": [0-9.e+-]+")
 # The box mesher refuses a foam turned on the table (its box of bounds would be the wrong shape).
 set(_tilted_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_tilted)
 add_test(NAME cli.plan.tilted_phantom COMMAND ${_cli} phantom --out ${_tilted_dir} --format nrrd --pose 15,10,0 --json)

@@ -154,6 +154,8 @@ struct ClosedLoopReport {
   double fm = 0, cd = 0, cc = 0, sc = 0, total = 0;  // medians per command [ms]
   bool finite = true;
   LoopMode loop = LoopMode::synchronous;
+  // The warped tissue solver's cache of rest columns at the end (TissueSystem::restCacheBytes) [bytes].
+  std::size_t plantCacheBytes = 0, controllerCacheBytes = 0;
   double maxRobotSpeed = 0;     // largest robotMove / robotPeriod over the run [m/s]
   double wallSeconds = 0;       // the whole loop, both threads [s]
   std::vector<Vec3> plantTrajectory;  // the desired trajectory's vertices in the plant's deformed foam at the end [m]

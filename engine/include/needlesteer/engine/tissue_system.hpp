@@ -14,6 +14,8 @@
 //    the same way. Exact to the CG tolerance; a reference for the direct solver, not a fast path.
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <cstddef>
+#include <cstdint>
 #include <unordered_map>
 #include <vector>
 
@@ -47,6 +49,14 @@ class TissueSystem {
   // the rest factorisation and the cached columns of the fast modes are kept.
   void useExactForNextStep() { exactOnce_ = true; }
   TissueSolverMode stepMode() const { return activeMode_; }  // the mode the current step runs in
+  // The warped mode's cache of rest columns A₀⁻¹ e (3 columns of 3N doubles per constrained node, 411 kB a
+  // node at 25 000 tetrahedra): at most this many bytes, the least recently used nodes outside the current
+  // constraints evicted first (recomputed when they come back, one solve); never fewer than the nodes of the
+  // current constraints. 0: unbounded.
+  void setRestCacheBudget(std::size_t bytes) { cacheBudget_ = bytes; }
+  std::size_t restCacheBudget() const { return cacheBudget_; }
+  std::size_t restCacheBytes() const;  // allocated now
+  static constexpr std::size_t kDefaultRestCacheBudget = std::size_t(256) << 20;
 
   // Free motion (eq. 17 with λ = 0): rotations, then x_free = A_v⁻¹ (f_e + f_ext).
   Status freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree);
@@ -110,6 +120,11 @@ class TissueSystem {
   // coupling point) copies nothing (one matrix grown by doubling cost a 10 ms copy mid-insertion).
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> restColumns_;
   int slots_ = 0;
+  std::vector<int> slotNode_;               // per slot: the node it holds, -1 when free
+  std::vector<std::uint64_t> slotUse_;      // per slot: the call of ensureRestColumns that last used it
+  std::vector<int> freeSlots_;
+  std::uint64_t useClock_ = 0;
+  std::size_t cacheBudget_ = kDefaultRestCacheBudget;
   std::vector<int> activeSlots_;            // restSlot_ of each of activeNodes_ (warped)
   // Work buffers of response(): the const response() must not run on one object from two threads at once.
   mutable Eigen::VectorXd responseG_, responseNodes_;
