@@ -213,6 +213,14 @@ class WorkflowTest : public QObject {
     const QString dry = w.planPanel()->dryRunLabel()->text();
     QVERIFY2(dry.contains(QStringLiteral("after 5 commands")) && dry.contains(QStringLiteral("tip error")), qPrintable(dry));
     QVERIFY(!w.planPanel()->dryRunOutOfDate());
+    // The dry run's plant was shown deforming in 3D: the case's own mesh (the box of the phantom, 2592
+    // tetrahedra on 700 nodes) with the needle and the path.
+    QTest::qWait(50);  // the queued frames
+    QVERIFY(w.sceneView()->hasLiveState());
+    QVERIFY(w.sceneView()->liveFramesRendered() > 0);
+    const QImage live = w.sceneView()->grabFrame();
+    live.save(outputDir() + QStringLiteral("/workflow_dry_run_3d.png"));
+    QVERIFY2(distinctColours(live) > 50, qPrintable(QString::number(distinctColours(live))));
 
     // Save, reopen in another window: the same case, field by field.
     QVERIFY(w.document()->isDirty());

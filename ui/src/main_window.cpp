@@ -327,6 +327,20 @@ void MainWindow::connectWorkflow() {
     continueDemo();
   });
   connect(workflow_, &WorkflowController::dryRunResult, planPanel_, &PlanPanel::setDryRunResult);
+  // The dry run's plant in 3D while the Plan step is shown, its stress on a scale that grows with the run's
+  // largest stress, as the Guide step's does.
+  connect(workflow_, &WorkflowController::dryRunFrame, this,
+          [this](std::shared_ptr<const DryRunFrame> f) {
+            if (currentStep_ != Step::Plan || !f || !f->mesh) return;
+            // The run's first frame: the deforming foam replaces the case's static view.
+            if (!sceneView_->hasLiveState()) {
+              sceneView_->clearCase();
+              dryRunStressScale_ = 0.0;
+            }
+            for (double v : f->vonMises) dryRunStressScale_ = std::max(dryRunStressScale_, v);
+            sceneView_->showLiveState(*f->mesh, f->tissue, f->vonMises, dryRunStressScale_, f->needle, f->trajectory,
+                                      f->target);
+          });
 }
 
 // Workflow ---------------------------------------------------------------------------------------------

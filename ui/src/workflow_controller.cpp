@@ -3,10 +3,13 @@
 #include <QFileInfo>
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <memory>
 
 #include "needlesteer/engine/closed_loop.hpp"
+#include "needlesteer/engine/scene.hpp"
+#include "needlesteer/engine/trajectory.hpp"
 #include "needlesteer/io/files/case_planning.hpp"
 #include "needlesteer/io/files/case_scenario.hpp"
 #include "needlesteer/io/meshing/meshing.hpp"
@@ -243,14 +246,34 @@ void WorkflowController::dryRun() {
   emit dryRunResult(tr("Running the closed loop…"));
   double pathLength = 0;  // the rest path: progress is the plant tip's depth along it
   for (size_t i = 1; i < scenario.trajectory.size(); ++i) pathLength += (scenario.trajectory[i] - scenario.trajectory[i - 1]).norm();
-  tasks_->start(tr("Dry run: closed-loop insertion…"), [this, scenario, pathLength](const io::ProgressCallback& progress,
-                                                                                    const std::atomic<bool>& cancel) -> TaskRunner::Finish {
-    auto report = engine::runClosedLoop(scenario, engine::JacobianSpace::constraint,
-                                        [&](const engine::ClosedLoopSample& s) {
-                                          const double byDepth = pathLength > 0 ? s.depth / pathLength : 0.0;
-                                          const double byCommands = double(s.command + 1) / scenario.maxCommands;
-                                          return progress(std::clamp(std::max(byDepth, byCommands), 0.0, 1.0)) && !cancel;
-                                        });
+  auto mesh = std::make_shared<const engine::TetMesh>(engine::sceneDescription(scenario.plant).mesh);
+  tasks_->start(tr("Dry run: closed-loop insertion…"), [this, scenario, pathLength, mesh](const io::ProgressCallback& progress,
+                                                                                          const std::atomic<bool>& cancel) -> TaskRunner::Finish {
+    engine::ClosedLoopHooks hooks;
+    hooks.sample = [&](const engine::ClosedLoopSample& s) {
+      const double byDepth = pathLength > 0 ? s.depth / pathLength : 0.0;
+      const double byCommands = double(s.command + 1) / scenario.maxCommands;
+      return progress(std::clamp(std::max(byDepth, byCommands), 0.0, 1.0)) && !cancel;
+    };
+    // The plant's foam deforming, for the 3D view: its first step, then every 100 ms.
+    auto lastFrame = std::chrono::steady_clock::now();
+    bool first = true;
+    hooks.plant = [&](const engine::ClosedLoopSample&, const engine::Scene& plant, const engine::Trajectory& path) {
+      const auto now = std::chrono::steady_clock::now();
+      if (!first && now - lastFrame < std::chrono::milliseconds(100)) return;
+      first = false;
+      lastFrame = now;
+      auto f = std::make_shared<DryRunFrame>();
+      f->mesh = mesh;
+      f->tissue = plant.tissue().positions();
+      f->vonMises = plant.tissue().field().vonMisesStress(f->tissue);
+      for (int i = 0; i < plant.needle().nodeCount(); ++i) f->needle.push_back(plant.needle().position(i));
+      for (int j = 0; j < path.size(); ++j) f->trajectory.push_back(path.vertex(j, f->tissue));
+      if (!f->trajectory.empty()) f->target = f->trajectory.back();
+      QMetaObject::invokeMethod(this, [this, frame = std::shared_ptr<const DryRunFrame>(std::move(f))] { emit dryRunFrame(frame); },
+                                Qt::QueuedConnection);
+    };
+    auto report = engine::runClosedLoop(scenario, engine::JacobianSpace::constraint, hooks);
     if (!report) {
       const QString error = QString::fromStdString(report.error());
       return [this, error] {

@@ -168,6 +168,7 @@ class MainWindow : public QMainWindow {
   QPushButton* emergencyStopButton_ = nullptr;
   struct ReplayStress;  // the force field that gives a replayed state its stresses
   std::unique_ptr<ReplayStress> replayStress_;
+  double dryRunStressScale_ = 0.0;  // the largest stress of the dry run's frames so far [Pa]
   QProgressBar* progress_ = nullptr;
   QPushButton* cancel_ = nullptr;
   QLabel* hint_ = nullptr;

@@ -6,7 +6,12 @@
 // status messages, which step comes next) it learns from the signals.
 #include <QObject>
 #include <QString>
+#include <memory>
 #include <vector>
+
+#include <Eigen/Core>
+
+#include "needlesteer/engine/tet_mesh.hpp"
 
 #include "needlesteer/io/files/case_file.hpp"
 #include "needlesteer/io/imaging/image_import.hpp"
@@ -15,6 +20,15 @@ namespace needlesteer::ui {
 
 class CaseDocument;
 class TaskRunner;
+
+// A frame of the dry run's plant, for the 3D view.
+struct DryRunFrame {
+  std::shared_ptr<const engine::TetMesh> mesh;  // the plant's rest mesh [m]
+  Eigen::Matrix3Xd tissue;                      // its positions now [m]
+  std::vector<double> vonMises;                 // per tetrahedron [Pa]
+  std::vector<Eigen::Vector3d> needle, trajectory;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+};
 
 class WorkflowController : public QObject {
   Q_OBJECT
@@ -49,6 +63,8 @@ class WorkflowController : public QObject {
   void meshed();
   // The dry run's state as rich text: running, its result, or empty after a failure.
   void dryRunResult(const QString& text);
+  // A frame of the dry run's plant (its first step, then about 10 a second), for the 3D view.
+  void dryRunFrame(std::shared_ptr<const DryRunFrame> frame);
 
  private:
   CaseDocument* document_;
