@@ -81,14 +81,12 @@ engine::Result<CommandScenario> loadCommandScenario(const ParsedArgs& args) {
     auto s = io::caseScenario(*c);
     if (!s) return engine::makeError(*path + ": " + s.error());
     out.scenario = std::move(s).value();
+    CommandScenario::CaseModelCounts counts;
+    counts.path = *path;
     if (const auto plantPath = args.value("plant-case")) {
       auto pc = io::openCase(*plantPath);
       if (!pc) return engine::makeError(pc.error());
       if (auto st = io::setPlantCase(out.scenario, *pc); !st) return engine::makeError(*plantPath + ": " + st.error());
-    }
-    CommandScenario::CaseModelCounts counts;
-    counts.path = *path;
-    if (const auto plantPath = args.value("plant-case"); plantPath && out.scenario.plant.geometry) {
       counts.plantCase = *plantPath;
       counts.plantTets = out.scenario.plant.geometry->mesh.tetCount();
       counts.plantNodes = out.scenario.plant.geometry->mesh.nodeCount();

@@ -1,6 +1,6 @@
 # Runs CLI with ARGS (a list), expects exit 0 and one JSON object on stdout, and checks CHECKS against it
 # (a list, "|"-separated on the command line): "PATH=TEXT" (a string or a number's text, equal), "PATH<=N",
-# "PATH>=N" (numbers), or "PATH>=K*OTHER" (at least K times another member). PATH is a member, dotted for
+# "PATH>=N" (numbers), or "PATH>=K*OTHER" (at least K times another member, K an integer). PATH is a member, dotted for
 # nested objects ("plant_model.tets").
 execute_process(COMMAND ${CLI} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -25,14 +25,12 @@ foreach(check ${CHECKS})
     message(FATAL_ERROR "bad check '${check}'")
   endif()
   member(${path} value)
-  if(rhs MATCHES "^([0-9.]+)\\*([A-Za-z0-9_.]+)$")
-    member(${CMAKE_MATCH_2} other)
+  if(rhs MATCHES "^([0-9]+)\\*([A-Za-z0-9_.]+)$")
     set(factor "${CMAKE_MATCH_1}")
-    set(rhs_text "${factor}*${CMAKE_MATCH_2} = ${factor} * ${other}")
-    # the factor is an integer (math is integer-only)
-    string(REGEX REPLACE "\\..*" "" fi "${factor}")
-    math(EXPR bound "${fi} * ${other}")
-    set(rhs "${bound}")
+    set(other_path "${CMAKE_MATCH_2}")
+    member(${other_path} other)
+    set(rhs_text "${factor}*${other_path} = ${factor} * ${other}")
+    math(EXPR rhs "${factor} * ${other}")
   else()
     set(rhs_text "${rhs}")
   endif()

@@ -20,12 +20,6 @@ namespace {
 
 const std::string kData = NEEDLESTEER_TEST_DATA_DIR "/scenarios/";
 
-std::string writeFile(const test::TempDir& dir, const std::string& name, const std::string& text) {
-  const std::string path = (dir / name).string();
-  std::ofstream(path) << text;
-  return path;
-}
-
 void expectError(const std::string& json, const std::vector<std::string>& parts) {
   auto r = parseScenarioJson(json, "my_scenario.json");
   ASSERT_FALSE(r.ok()) << json;
@@ -68,7 +62,7 @@ std::string nested(const std::string& key, const std::string& value) {
 
 TEST(ScenarioFile, EveryValueOfAFileLandsInItsField) {
   test::TempDir dir("scenario_full");
-  const std::string path = writeFile(dir, "full.json", R"({
+  const std::string path = dir.write("full.json", R"({
     "name": "full",
     "model": {"mu_n": 0.3, "d_n": 0.01},
     "plant": {"tissue": {"E": 1500, "nu": 0.42, "cells": [12, 4, 2]}, "needle": {"E": 1.9e11},
@@ -206,12 +200,12 @@ TEST(ScenarioFile, OutOfRangeValuesAreNamed) {
 
 TEST(ScenarioFile, BadJsonAndMissingFilesNameTheFile) {
   test::TempDir dir("scenario_bad");
-  const std::string truncated = writeFile(dir, "truncated.json", "{\"plant\": {\"tissue\": {\"E\": 13");
+  const std::string truncated = dir.write("truncated.json", "{\"plant\": {\"tissue\": {\"E\": 13");
   auto r = readScenarioFile(truncated);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().find(truncated), std::string::npos) << r.error();
   EXPECT_NE(r.error().find("malformed JSON"), std::string::npos) << r.error();
-  const std::string empty = writeFile(dir, "empty.json", "");
+  const std::string empty = dir.write("empty.json", "");
   r = readScenarioFile(empty);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().find(empty), std::string::npos) << r.error();

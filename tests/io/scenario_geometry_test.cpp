@@ -21,12 +21,6 @@ namespace {
 
 const std::string kData = NEEDLESTEER_TEST_DATA_DIR "/scenarios/";
 
-std::string writeFile(const test::TempDir& dir, const std::string& name, const std::string& text) {
-  const std::string path = (dir / name).string();
-  std::ofstream(path) << text;
-  return path;
-}
-
 // A foam that is not the paper's: 80 × 40 × 15 mm, 8 × 4 × 3 cells, two regions (x < 40 mm and beyond),
 // fixed at its corner edges, 4 markers on its top face, the needle's tip 0.5 mm before the x = 0 face
 // pointing +x.
@@ -295,7 +289,7 @@ TEST(ScenarioGeometry, VtuFileInMillimetresWithFaceSupports) {
   test::TempDir dir("scenario_geometry_vtu");
   ASSERT_TRUE(
       writeVtuTetMesh(engine::makeBoxTetMesh({80, 40, 15}, {8, 4, 3}), (dir / "foam.vtu").string()).ok());
-  const std::string path = writeFile(dir, "case.json", R"({
+  const std::string path = dir.write("case.json", R"({
     "plant": {"geometry": {
       "mesh": {"file": "foam.vtu", "scale": 0.001},
       "supports": {"faces": ["length-"]},
@@ -399,7 +393,7 @@ TEST(ScenarioGeometry, ErrorsNameTheFileThePathAndTheReason) {
   }
   // A mesh file that is not there: its path (in the scenario's folder) and the JSON path.
   test::TempDir dir("scenario_geometry_missing");
-  const std::string path = writeFile(dir, "case.json", R"({"model": {"geometry": {
+  const std::string path = dir.write("case.json", R"({"model": {"geometry": {
     "mesh": {"file": "no_such.msh", "scale": 0.001},
     "markers": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
     "needle": {"tip": [-1, 0, 0], "direction": [1, 0, 0]}}}})");

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "needlesteer/engine/mesh_queries.hpp"
+#include "needlesteer/engine/spatial_index.hpp"
 #include "needlesteer/io/meshing/meshing.hpp"
 
 namespace needlesteer::io {
@@ -48,10 +49,11 @@ std::string mmText(const PointMm& p) {
 // is dropped. A point outside the mesh farther along is an error naming it.
 engine::Result<std::vector<PointMm>> insidePath(const Case& c) {
   const Eigen::Matrix3Xd x = c.mesh->restPositions();
+  const engine::TetLocator tets(c.mesh->tets, x);
   const auto& curve = c.trajectory.curve;
   std::size_t first = 0;
   double outside = 0.0;
-  const auto inside = [&](const PointMm& p) { return engine::locatePoint(c.mesh->tets, x, metres(p), 1e-6).has_value(); };
+  const auto inside = [&](const PointMm& p) { return tets.locate(x, metres(p), 1e-6).has_value(); };
   while (first < curve.size() && !inside(curve[first])) {
     if (first > 0) outside += (metres(curve[first]) - metres(curve[first - 1])).norm() / kMmToM;
     if (outside > kEntryOutsideMm) break;
@@ -90,11 +92,8 @@ engine::Result<std::vector<PointMm>> insidePath(const Case& c) {
   return std::vector<PointMm>(curve.begin() + static_cast<std::ptrdiff_t>(first), curve.end());
 }
 
-}  // namespace
-
-engine::Result<std::shared_ptr<const engine::ModelGeometry>> caseModelGeometry(const Case& c) {
-  if (!c.mesh) return engine::makeError("the case has no tetrahedral mesh: mesh the foam first");
-  if (c.trajectory.curve.size() < 2) return engine::makeError("the case has no trajectory: plan one first");
+// The case's model, its needle started on `path` (insidePath's).
+engine::Result<std::shared_ptr<const engine::ModelGeometry>> modelGeometry(const Case& c, const std::vector<PointMm>& path) {
   engine::ModelGeometry g;
   g.source = "case " + (c.name.empty() ? std::string("(unnamed)") : c.name);
   g.mesh = *c.mesh;
@@ -105,23 +104,36 @@ engine::Result<std::shared_ptr<const engine::ModelGeometry>> caseModelGeometry(c
   g.needle.length = c.model.needleLengthMm * kMmToM;
   g.needle.outerDiameter = c.model.needleOuterDiameterMm * kMmToM;
   g.needle.innerDiameter = c.model.needleInnerDiameterMm * kMmToM;
-  auto path = insidePath(c);
-  if (!path) return engine::makeError(path.error());
-  const engine::Vec3 direction = firstDirection(*path);
+  const engine::Vec3 direction = firstDirection(path);
   if (!direction.allFinite()) return engine::makeError("the trajectory's first points coincide: it has no direction");
-  auto entry = engine::entryOnSurface(g.mesh, metres(path->front()), direction);
+  auto entry = engine::entryOnSurface(g.mesh, metres(path.front()), direction);
   if (!entry) return engine::makeError(entry.error());
   g.needleBase = engine::needleStartPose(*entry, direction, g.needle.length, c.model.standOffMm * kMmToM);
   return engine::makeModelGeometry(std::move(g));
 }
 
+// The case's path inside its mesh, after the checks that a model needs a mesh and a trajectory.
+engine::Result<std::vector<PointMm>> checkedPath(const Case& c) {
+  if (!c.mesh) return engine::makeError("the case has no tetrahedral mesh: mesh the foam first");
+  if (c.trajectory.curve.size() < 2) return engine::makeError("the case has no trajectory: plan one first");
+  return insidePath(c);
+}
+
+}  // namespace
+
+engine::Result<std::shared_ptr<const engine::ModelGeometry>> caseModelGeometry(const Case& c) {
+  auto path = checkedPath(c);
+  if (!path) return engine::makeError(path.error());
+  return modelGeometry(c, *path);
+}
+
 engine::Result<engine::Scenario> caseScenario(const Case& c) {
-  auto geometry = caseModelGeometry(c);
+  auto path = checkedPath(c);
+  if (!path) return engine::makeError(path.error());
+  auto geometry = modelGeometry(c, *path);
   if (!geometry) return engine::makeError(geometry.error());
   engine::Scenario scenario = engine::paperScenario();
   scenario.name = c.name.empty() ? "case" : c.name;
-  auto path = insidePath(c);
-  if (!path) return engine::makeError(path.error());
   scenario.trajectory.clear();
   // The controller's path: the curve about every 5 mm (the paper's scenario uses 17 points on 80 mm).
   const std::vector<PointMm>& curve = *path;
