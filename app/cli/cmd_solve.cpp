@@ -23,6 +23,7 @@ const char* lawName(ne::ConstraintLaw law) {
     case ne::ConstraintLaw::Unilateral: return "unilateral";
     case ne::ConstraintLaw::UnilateralFriction: return "unilateral_friction";
     case ne::ConstraintLaw::Sliding: return "sliding";
+    case ne::ConstraintLaw::ShaftFriction: return "shaft_friction";
   }
   return "unknown";
 }
@@ -33,6 +34,7 @@ const char* roleName(const ne::Scene& scene, const ne::ConstraintBlock& b) {
   if (b.firstRow == scene.baseRow()) return "robot_base";
   switch (b.law) {
     case ne::ConstraintLaw::Sliding: return "coupling_point";
+    case ne::ConstraintLaw::ShaftFriction: return "coupling_point";
     case ne::ConstraintLaw::Unilateral:
     case ne::ConstraintLaw::UnilateralFriction: return "tip_contact";
     case ne::ConstraintLaw::Bilateral: return "observation";
@@ -135,6 +137,9 @@ int runSolve(const ParsedArgs& args) {
     j["constraints"] = constraints;
     j["solve"] = {{"iterations", last.solve.iterations}, {"residual", last.solve.residual},
                   {"converged", last.solve.converged}};
+    // The last step's equilibrium iterations (SceneDescription::newton; 1 for the one-step scheme).
+    j["newton"] = {{"iterations", last.iterations}, {"substeps", last.substeps}, {"residual_n", last.residual},
+                   {"last_move_m", last.increment}, {"converged", last.converged}};
     nlohmann::json timings;
     for (int p = 0; p < 5; ++p) {
       const PhaseStats s = stats(times[p]);

@@ -139,6 +139,25 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     m.fastStepLimit = *v;
     return {};
   }
+  if (key == "axial_law") {
+    if (value == "paper") m.axialLaw = InsertionParameters::AxialLaw::paper;
+    else if (value == "coulomb") m.axialLaw = InsertionParameters::AxialLaw::coulomb;
+    else return badValue(key, value, "must be paper or coulomb");
+    return {};
+  }
+  if (key == "solver.newton_iterations") {
+    auto v = parseInt(key, value, 1);
+    if (!v) return makeError(v.error());
+    m.newtonIterations = *v;
+    return {};
+  }
+  if (key == "solver.newton_tolerance") {
+    auto v = parseNumber(key, value);
+    if (!v) return makeError(v.error());
+    if (!(*v > 0)) return badValue(key, value, "must be > 0 (m)");
+    m.newtonTolerance = *v;
+    return {};
+  }
   if (key == "solver.max_step_move") {
     auto v = parseNumber(key, value);
     if (!v) return makeError(v.error());
@@ -288,6 +307,9 @@ SceneDescription sceneDescription(const ModelParameters& m) {
   d.stepLength = m.stepLength;
   d.maxStepMove = m.maxStepMove;
   d.fastStepLimit = m.fastStepLimit;
+  d.insertion.axialLaw = m.axialLaw;
+  d.newton.maxIterations = m.newtonIterations;
+  d.newton.displacementTolerance = m.newtonTolerance;
   d.insertion.smoothNormal = m.smoothContactNormal;
   return d;
 }

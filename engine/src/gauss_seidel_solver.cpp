@@ -1,5 +1,7 @@
 #include "needlesteer/engine/gauss_seidel_solver.hpp"
 
+#include "needlesteer/engine/boxed_active_set.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -38,6 +40,8 @@ const char* lawName(ConstraintLaw law) {
       return "unilateral friction";
     case ConstraintLaw::Sliding:
       return "sliding";
+    case ConstraintLaw::ShaftFriction:
+      return "shaft friction";
   }
   return "unknown";
 }
@@ -83,7 +87,10 @@ Status validateBlocks(const std::vector<ConstraintBlock>& blocks, Index n) {
     if (bilateral ? b.rows > 6 : b.rows != (unilateral ? 1 : 3))
       return solverError(name + ": a " + lawName(b.law) + " constraint cannot have " + to_string(b.rows) +
                          " rows (bilateral 1-6, unilateral 1, friction and sliding 3)");
-    if (!std::isfinite(b.friction)) return solverError(name + ": friction coefficient is not finite");
+    if (std::isnan(b.friction) || (std::isinf(b.friction) && b.law != ConstraintLaw::ShaftFriction))
+      return solverError(name + ": friction coefficient is not finite");
+    if (b.law == ConstraintLaw::ShaftFriction && !(b.friction >= 0.0))
+      return solverError(name + ": the axial friction bound " + num(b.friction) + " N is negative");
     if (b.law == ConstraintLaw::UnilateralFriction && b.friction < 0.0)
       return solverError(name + ": friction coefficient mu_s = " + num(b.friction) + " is negative");
     if (b.law == ConstraintLaw::Sliding && (b.friction < 0.0 || b.friction > 1.0))
@@ -215,11 +222,20 @@ Status GaussSeidelSolver::prepare(const Eigen::MatrixXd& W, std::vector<Constrai
 void GaussSeidelSolver::prepareDirect() {
   direct_ = false;
   reduced_.direct = false;
+  reduced_.boxedDirect = false;
+  if (!settings_.directLinear || W_.rows() == 0) return;
+  const auto friction = [](const ConstraintBlock& b) {
+    return b.law == ConstraintLaw::Bilateral || b.law == ConstraintLaw::ShaftFriction;
+  };
+  if (std::all_of(blocks_.begin(), blocks_.end(), friction) &&
+      std::any_of(blocks_.begin(), blocks_.end(), [](const ConstraintBlock& b) { return b.law == ConstraintLaw::ShaftFriction; })) {
+    prepareBoxed();
+    return;
+  }
   const auto linear = [](const ConstraintBlock& b) {
     return b.law == ConstraintLaw::Bilateral || b.law == ConstraintLaw::Sliding;
   };
-  if (!settings_.directLinear || W_.rows() == 0 || !std::all_of(blocks_.begin(), blocks_.end(), linear))
-    return;
+  if (!std::all_of(blocks_.begin(), blocks_.end(), linear)) return;
   // Fixed point of the sweep, M λ = −P δ_free: bilateral and lateral rows (W λ)_i = −δ_free_i; the axial
   // row of a sliding block λ_a = −μ_n g_aᵀ e_b, i.e. μ_n g_aᵀ (δ_free_b + W_b,: λ) + (1 − μ_n) λ_a = 0,
   // with g_a the axial row of W_bb⁻¹ (so that g_aᵀ W_bb λ_b = λ_a). P is I but on the axial rows.
@@ -247,6 +263,59 @@ void GaussSeidelSolver::prepareDirect() {
   }
   lu_.compute(M);
   direct_ = lu_.rcond() > 1e-13;
+}
+
+void GaussSeidelSolver::prepareBoxed() {
+  // The shaft-friction rows N with the bilateral rows L eliminated (S = W_NN − W_NL W_LL⁻¹ W_LN), or the
+  // whole W when there are none or their elimination is off; the axial rows are boxed by their bounds.
+  Reduced& r = reduced_;
+  const bool eliminated = settings_.eliminateBilateral && eliminateBilateral();
+  if (!eliminated) {
+    const bool bilateral = std::any_of(blocks_.begin(), blocks_.end(),
+                                       [](const ConstraintBlock& b) { return b.law == ConstraintLaw::Bilateral; });
+    if (bilateral && settings_.eliminateBilateral) return;  // W_LL singular: the iterative path tolerates it
+    r.linearRows.clear();
+    r.otherRows.resize(std::size_t(W_.rows()));
+    for (Index i = 0; i < W_.rows(); ++i) r.otherRows[std::size_t(i)] = i;
+  }
+  std::vector<Index> position(std::size_t(W_.rows()), -1);
+  for (std::size_t i = 0; i < r.otherRows.size(); ++i) position[std::size_t(r.otherRows[i])] = Index(i);
+  std::vector<detail::BoxedRow> boxed;
+  for (const ConstraintBlock& b : blocks_)
+    if (b.law == ConstraintLaw::ShaftFriction) boxed.push_back({position[std::size_t(b.firstRow)], b.friction});
+  Eigen::MatrixXd schur = W_(r.otherRows, r.otherRows);
+  if (eliminated) {
+    r.otherToLinear = W_(r.otherRows, r.linearRows);
+    schur.noalias() -= r.otherToLinear * r.coupling;
+    schur = (0.5 * (schur + schur.transpose())).eval();
+  }
+  r.boxed.prepare(schur, std::move(boxed));
+  r.linearFree.resize(Index(r.linearRows.size()));
+  r.delta.resize(Index(r.otherRows.size()));
+  r.lambda.resize(Index(r.otherRows.size()));
+  r.boxedDirect = direct_ = true;
+}
+
+bool GaussSeidelSolver::solveBoxed(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda) {
+  Reduced& r = reduced_;
+  const Index n = deltaFree.size();
+  const bool warm = lambda.size() == n && lambda.allFinite();
+  if (r.linearRows.empty()) {
+    r.lambda = warm ? lambda : Eigen::VectorXd();
+    if (!r.boxed.solve(deltaFree, r.lambda)) return false;
+    lambda = r.lambda;
+    return true;
+  }
+  r.linearFree = -deltaFree(r.linearRows);
+  solveLinear(r.linearFactor, r.linearFree);  // y = −W_LL⁻¹ δ_L
+  r.delta = deltaFree(r.otherRows);
+  r.delta.noalias() += r.otherToLinear * r.linearFree;  // δ̃ = δ_N − W_NL W_LL⁻¹ δ_L
+  if (warm) r.lambda = lambda(r.otherRows);  // the first guess of which points slide
+  else r.lambda.resize(0);
+  if (!r.boxed.solve(r.delta, r.lambda)) return false;
+  lambda.resize(n);
+  backSubstitute(lambda);
+  return true;
 }
 
 bool GaussSeidelSolver::eliminateBilateral() {
@@ -298,7 +367,7 @@ void GaussSeidelSolver::prepareReduced(double epsilon) {
   r.blocks.clear();
   int contactRows = 0;
   for (const ConstraintBlock& b : blocks_) {
-    if (b.law == ConstraintLaw::Sliding) return;  // the sliding law is not symmetric: iterate on all
+    if (b.law == ConstraintLaw::Sliding || b.law == ConstraintLaw::ShaftFriction) return;  // the inserted needle
     if (b.law == ConstraintLaw::Bilateral) continue;
     ConstraintBlock c = b;
     c.firstRow = contactRows;
@@ -408,6 +477,17 @@ double GaussSeidelSolver::sweep(const Eigen::MatrixXd& W, const std::vector<Cons
         c = store<3>(W, lambda, f, next);
         break;
       }
+      case ConstraintLaw::ShaftFriction: {
+        // The axial force that would stick the whole block (3×3 inverse), limited to the bound ±b (sliding
+        // at it); the lateral rows are then solved exactly with that axial force.
+        const Eigen::Vector3d e = freeViolation<3>(W, deltaFree, lambda, f);
+        const auto Wbb = W.block<3, 3>(f, f);
+        Eigen::Vector3d next;
+        next(0) = std::clamp(-d.inverse.block<1, 3>(0, 0).dot(e), -b.friction, b.friction);
+        next.tail<2>() = -(d.trailingInverse * (e.tail<2>() + Wbb.block<2, 1>(1, 0) * next(0)));
+        c = store<3>(W, lambda, f, next);
+        break;
+      }
     }
     if (!std::isfinite(c)) finite = false;
     change = std::max(change, c);
@@ -423,7 +503,14 @@ Result<SolveReport> GaussSeidelSolver::solve(const Eigen::VectorXd& deltaFree, E
     return solverError("delta_free has " + to_string(deltaFree.size()) + " rows, W has " + to_string(n));
   for (Index i = 0; i < n; ++i)
     if (!std::isfinite(deltaFree(i))) return solverError("delta_free(" + to_string(i) + ") is not finite");
-  if (direct_) {
+  // The shaft's friction: exact by the active set, then one verifying sweep; should the active set not
+  // settle, the sweeps go on from zero.
+  if (direct_ && reduced_.boxedDirect) {
+    if (!solveBoxed(deltaFree, lambda)) {
+      lambda.setZero(n);
+      direct_ = false;  // for this W: the sweeps
+    }
+  } else if (direct_) {
     rhs_ = -deltaFree;  // −P δ_free
     for (std::size_t k = 0; k < blocks_.size(); ++k) {
       const ConstraintBlock& b = blocks_[k];

@@ -1,6 +1,7 @@
 #include "needlesteer/engine/needle_insertion.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace needlesteer::engine {
@@ -25,11 +26,19 @@ Status InsertionParameters::validate() const {
   check(std::isfinite(axialResistance) && axialResistance >= 0 && axialResistance <= 1, "mu_n", axialResistance,
         "must be in [0, 1]");
   check(std::isfinite(spacing) && spacing > 0, "d_n", spacing, "must be > 0 m");
+  check(!std::isnan(shaftFriction) && std::isfinite(shaftFriction), "shaft_friction", shaftFriction,
+        "must be a finite number of N/m (< 0: from mu_n)");
   check(std::isfinite(contactDistance) && contactDistance > 0, "contact_distance", contactDistance, "must be > 0 m");
   check(std::isfinite(activationLength) && activationLength >= 0, "activation_length", activationLength,
         "must be >= 0 m");
   if (s.tellp() != 0) return makeError(s.str());
   return {};
+}
+
+double InsertionParameters::shaftFrictionPerLength() const {
+  if (shaftFriction >= 0) return shaftFriction;
+  if (axialResistance >= 1) return std::numeric_limits<double>::infinity();
+  return axialResistance / (1.0 - axialResistance) * punctureForce / spacing;
 }
 
 NeedleInsertion::NeedleInsertion(std::vector<std::array<int, 4>> tets, std::vector<std::array<int, 3>> surface,
@@ -80,12 +89,25 @@ void NeedleInsertion::define(ConstraintRows& rows, const ConstraintContext& ctx)
 
 void NeedleInsertion::defineContact(ConstraintRows& rows, const ConstraintContext& ctx) {
   const int tip = ctx.needle.nodeCount() - 1;
-  surface_.refit(ctx.tissue);  // the tissue has moved since the last step
-  auto closest = surface_.closest(ctx.tissue, ctx.needle.tipPosition());
+  std::optional<SurfacePoint> closest;
+  if (contactAnchor_) {  // the step's material point of the surface, where the tissue has taken it
+    closest = contactAnchor_;
+    closest->point = closest->position(ctx.tissue);
+    const auto& tri = surface_.triangles()[static_cast<size_t>(closest->triangle)];
+    const Vec3 facet = (ctx.tissue.col(tri[1]) - ctx.tissue.col(tri[0])).cross(ctx.tissue.col(tri[2]) - ctx.tissue.col(tri[0]));
+    if (facet.norm() > 0) closest->normal = facet.normalized();
+  } else {
+    surface_.refit(ctx.tissue);  // the tissue has moved since the last step
+    closest = surface_.closest(ctx.tissue, ctx.needle.tipPosition());
+  }
   if (!closest) return;
   const Vec3 n = params_.smoothNormal ? smoothNormal(*closest, ctx.tissue) : closest->normal;
   const double gap = n.dot(ctx.needle.tipPosition() - closest->point);
   if (gap > params_.contactDistance || gap < -params_.contactDistance) return;
+  if (!contactAnchor_) {
+    contactAnchor_ = *closest;
+    stepStartOffset_ = ctx.needle.tipPosition() - closest->point;
+  }
   contact_ = *closest;
   contact_.normal = n;
   const auto [t1, t2] = orthonormalPair(n);
@@ -98,10 +120,12 @@ void NeedleInsertion::defineContact(ConstraintRows& rows, const ConstraintContex
   for (int r = 0; r < 3; ++r) {
     rows.needleTranslation(contactRow_ + r, tip, dirs[r], 1.0);
     rows.tissuePoint(contactRow_ + r, dirs[r], contact_.nodes.data(), contact_.weights.data(), 3, -1.0);
-    // The tangential rows measure the relative slip of this step (zero at its start).
+    // The tangential rows measure the relative slip over this step: zero at its start, where the
+    // surface point is the tip's projection, and accumulated over its Newton iterations since, on the
+    // surface's material point kept for the step (beginStep).
     rows.setDeltaFree(contactRow_ + r,
                       r == 0 ? dirs[r].dot(gapFree)
-                             : dirs[r].dot(gapFree - (ctx.needle.tipPosition() - contact_.point)));
+                             : dirs[r].dot(gapFree - (stepStartOffset_)));
   }
 }
 
@@ -112,10 +136,22 @@ void NeedleInsertion::defineSliding(ConstraintRows& rows, const ConstraintContex
     const Vec3 p = point.position(ctx.tissue);
     // Not yet covered by the shaft by activationLength (see InsertionParameters): no rows yet. The
     // entry point acts at once: it holds the needle in the puncture (with μ_n = 1 it sticks there).
+    // Each point carries the friction of the d_n of shaft it stands for.
     if (i > 0 && tipDir.dot(tip - p) < params_.activationLength) continue;
-    const ShaftPoint sp = projectOnShaft(ctx.needle, p);
+    if (anchors_.size() <= i) anchors_.resize(i + 1, ShaftPoint{-1, 0.0, Vec3::Zero(), Vec3::Zero()});
+    ShaftPoint& sp = anchors_[i];
+    if (sp.beam < 0) {
+      sp = projectOnShaft(ctx.needle, p);
+    } else {  // the step's material point, where the shaft has taken it
+      const Vec3 a = ctx.needle.position(sp.beam), b = ctx.needle.position(sp.beam + 1);
+      sp.position = a + sp.s * (b - a);
+      sp.tangent = (b - a).normalized();
+    }
     const auto [l1, l2] = orthonormalPair(sp.tangent);
-    const int first = rows.beginBlock(ConstraintLaw::Sliding, 3, params_.axialResistance);
+    const int first =
+        params_.axialLaw == InsertionParameters::AxialLaw::coulomb
+            ? rows.beginBlock(ConstraintLaw::ShaftFriction, 3, params_.shaftFrictionPerLength() * params_.spacing)
+            : rows.beginBlock(ConstraintLaw::Sliding, 3, params_.axialResistance);
     Vec3 tissueFree = Vec3::Zero();
     for (int k = 0; k < 4; ++k)
       tissueFree += point.weights[static_cast<size_t>(k)] * ctx.tissueFreePosition(point.nodes[static_cast<size_t>(k)]);
@@ -144,6 +180,7 @@ void NeedleInsertion::update(const Eigen::VectorXd& lambda, const Eigen::Matrix3
     if (contactRow_ >= 0 && contactForce_ > params_.punctureForce) {
       punctured_ = true;
       points_.clear();
+      anchors_.clear();
       // The first coupling point: just inside the surface where the tip touches it.
       const Vec3 entry = contact_.position(tissue) - 1e-6 * contact_.normal;
       addPointAt(entry, tissue);
@@ -153,6 +190,7 @@ void NeedleInsertion::update(const Eigen::VectorXd& lambda, const Eigen::Matrix3
   // Retraction: drop the points the tip has moved back behind.
   const Vec3 dir = needle.tipDirection();
   while (!points_.empty() && dir.dot(points_.back().position(tissue) - tip) > 0.0) points_.pop_back();
+  if (anchors_.size() > points_.size()) anchors_.resize(points_.size());
   if (points_.empty()) {
     punctured_ = false;  // the needle has left the tissue
     return;

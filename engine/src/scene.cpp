@@ -1,6 +1,8 @@
 #include "needlesteer/engine/scene.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace needlesteer::engine {
@@ -10,7 +12,37 @@ using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
+// The pose a fraction t of the way from a to b: position linear, orientation by slerp.
+Pose between(const Pose& a, const Pose& b, double t) {
+  if (t >= 1.0) return b;
+  return {a.position + t * (b.position - a.position), a.orientation.slerp(t, b.orientation)};
+}
+
+// a + t (b − a), an empty vector standing for zero.
+Eigen::VectorXd blend(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double t) {
+  if (t >= 1.0 || (a.size() == 0 && b.size() == 0)) return b;
+  const Eigen::Index n = std::max(a.size(), b.size());
+  const Eigen::VectorXd a0 = a.size() == n ? a : Eigen::VectorXd::Zero(n);
+  const Eigen::VectorXd b0 = b.size() == n ? b : Eigen::VectorXd::Zero(n);
+  return a0 + t * (b0 - a0);
+}
+
+std::string mm(double m) {
+  std::ostringstream s;
+  s.precision(3);
+  s << m * 1e3 << " mm";
+  return s.str();
+}
 }  // namespace
+
+Status NewtonSettings::validate() const {
+  if (maxIterations < 1) return makeError("newton.max_iterations must be >= 1");
+  if (!(displacementTolerance > 0) || !std::isfinite(displacementTolerance))
+    return makeError("newton.displacement_tolerance must be > 0 m");
+  if (!(forceTolerance > 0) || !std::isfinite(forceTolerance)) return makeError("newton.force_tolerance must be > 0 N");
+  if (maxSubdivisions < 0 || maxSubdivisions > 30) return makeError("newton.max_subdivisions must be in [0, 30]");
+  return {};
+}
 
 Result<Scene> Scene::create(SceneDescription d) {
   if (Status st = d.needle.validate(); !st) return makeError(st.error());
@@ -28,11 +60,14 @@ Result<Scene> Scene::create(SceneDescription d) {
   if (!(d.stepLength > 0 && d.stepLength <= 1)) return makeError("step_length must be in (0, 1]");
   if (!std::isfinite(d.maxStepMove) || d.maxStepMove < 0) return makeError("max_step_move must be >= 0");
   if (!std::isfinite(d.fastStepLimit) || d.fastStepLimit < 0) return makeError("fast_step_limit must be >= 0");
+  if (Status st = d.newton.validate(); !st) return makeError(st.error());
 
   Scene s;
   s.tissue_ = std::make_unique<TissueSystem>(std::move(*tissue));
   s.needle_ = std::make_unique<NeedleSystem>(std::move(*needle));
   s.needle_->setRegularisation(d.needleRegularisation);
+  s.needle_->setTangent(d.needleTangent);
+  s.newton_ = d.newton;
   s.insertion_ = std::make_unique<NeedleInsertion>(d.mesh.tets, d.mesh.surfaceTriangles(), d.insertion,
                                                  d.mesh.restPositions());
   s.observations_ = std::make_unique<ObservationConstraints>(std::move(d.markers));
@@ -140,13 +175,14 @@ Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
   // stay whole.
   double alpha = stepLength_;
   if (maxStepMove_ > 0 && alpha * largest > maxStepMove_) alpha = maxStepMove_ / largest;
+  lastLargestMove_ = largest;
   needle_->model().applyIncrement(needleDx, alpha);
   tissue_->applyIncrement(tissueDx, alpha);
   appliedFraction_ = alpha;
   return {};
 }
 
-Result<StepReport> Scene::step() {
+Result<StepReport> Scene::iteration() {
   auto report = attemptStep();
   if (!report && tissue_->mode() != TissueSolverMode::exact) {
     // A fast (approximate) tissue step failed: the state is rolled back; redo this one step exactly.
@@ -155,9 +191,112 @@ Result<StepReport> Scene::step() {
     if (retried) retried->exactFallback = true;
     report = retried ? std::move(retried) : makeError(report.error() + "; the exact retry failed too: " + retried.error());
   }
+  if (report) {
+    report->increment = report->stepFraction * lastLargestMove_;
+    report->residual = outOfBalance();
+    report->converged = report->increment <= newton_.displacementTolerance && report->residual <= newton_.forceTolerance;
+  }
+  return report;
+}
+
+double Scene::outOfBalance() const {
+  Eigen::VectorXd rt = tissue_->freeForce(), rn = needle_->freeForce();
+  if (rows_.rows() > 0 && lambda_.size() == rows_.rows()) {
+    rt.noalias() += rows_.tissueJacobian(tissue_->dofCount()).transpose() * lambda_;
+    rn.noalias() += rows_.needleJacobian(needle_->dofCount()).transpose() * lambda_;
+  }
+  double r = 0;
+  for (int n = 0; n < tissue_->nodeCount(); ++n)
+    if (!tissue_->isFixed(n)) r = std::max(r, rt.segment<3>(3 * n).cwiseAbs().maxCoeff());
+  constexpr int kNode = CorotationalBeamModel::dofsPerNode;
+  for (Eigen::Index n = 0; n < rn.size() / kNode; ++n) r = std::max(r, rn.segment<3>(kNode * n).cwiseAbs().maxCoeff());
+  return r;
+}
+
+Result<StepReport> Scene::step() {
+  if (newton_.maxIterations > 1) return convergedStep();
+  insertion_->beginStep();
+  auto report = iteration();
   if (report) statePose_ = base_.target();
   else base_.setTarget(statePose_);
   return report;
+}
+
+Status Scene::converge(StepReport& total) {
+  for (int k = 0; k < newton_.maxIterations; ++k) {
+    auto r = iteration();
+    if (!r) return makeError(r.error());
+    ++total.iterations;
+    total.times.freeMotion += r->times.freeMotion;
+    total.times.constraintDefinition += r->times.constraintDefinition;
+    total.times.compliance += r->times.compliance;
+    total.times.constraintSolve += r->times.constraintSolve;
+    total.times.correctiveMotion += r->times.correctiveMotion;
+    total.solve = r->solve;
+    total.constraintRows = r->constraintRows;
+    total.punctured = r->punctured;
+    total.couplingPoints = r->couplingPoints;
+    total.contactForce = r->contactForce;
+    total.exactFallback = total.exactFallback || r->exactFallback;
+    total.stepFraction = r->stepFraction;
+    total.residual = r->residual;
+    total.increment = r->increment;
+    if (r->converged) return {};
+    // A true divergence (non-finite values, a blow-up) fails the iteration itself (correctiveMotion); a
+    // slow or stalled approach runs out of iterations, and the step is sub-divided (convergedStep).
+  }
+  return makeError("no equilibrium within " + std::to_string(newton_.maxIterations) + " Newton iterations (out of balance " +
+                   std::to_string(total.residual) + " N, last move " + mm(total.increment) + ")");
+}
+
+Result<StepReport> Scene::convergedStep() {
+  saveStateInto(stepStart_);
+  const Pose from = statePose_, to = base_.target();
+  const Eigen::VectorXd tissueFrom = appliedTissueLoad_, tissueTo = tissueLoad_;
+  const Eigen::VectorXd needleFrom = appliedNeedleLoad_, needleTo = needleLoad_;
+  StepReport total;
+  total.iterations = 0;
+  total.substeps = 0;
+  const double smallest = std::ldexp(1.0, -newton_.maxSubdivisions);
+  double done = 0, size = 1;
+  while (done < 1.0) {
+    const double t = std::min(1.0, done + size);
+    saveStateInto(substepStart_);
+    base_.setTarget(between(from, to, t));
+    tissueLoad_ = blend(tissueFrom, tissueTo, t);
+    needleLoad_ = blend(needleFrom, needleTo, t);
+    insertion_->beginStep();
+    const Status st = converge(total);
+    if (st) {
+      insertion_->update(lambda_, tissue_->positions(), needle_->model());
+      total.punctured = insertion_->punctured();
+      total.couplingPoints = static_cast<int>(insertion_->couplingPoints().size());
+      total.contactForce = insertion_->contactForce();
+      statePose_ = base_.target();
+      done = t;
+      ++total.substeps;
+      size = std::min(2 * size, 1.0);
+      continue;
+    }
+    (void)restoreState(substepStart_);
+    statePose_ = between(from, to, done);  // the pose the restored state was reached with
+    base_.setTarget(statePose_);
+    size *= 0.5;
+    if (size < smallest) {
+      (void)restoreState(stepStart_);
+      statePose_ = from;
+      base_.setTarget(from);
+      tissueLoad_ = tissueTo;
+      needleLoad_ = needleTo;
+      return makeError("simulation step rolled back: no equilibrium at " + std::to_string(t) +
+                       " of the step, even in steps of 1/" + std::to_string(1 << newton_.maxSubdivisions) +
+                       " of it: " + st.error());
+    }
+  }
+  appliedTissueLoad_ = tissueTo;
+  appliedNeedleLoad_ = needleTo;
+  total.converged = true;
+  return total;
 }
 
 Result<StepReport> Scene::attemptStep() {
@@ -193,7 +332,10 @@ Result<StepReport> Scene::attemptStep() {
   if (!tissue_->positions().allFinite()) return fail("the tissue positions are not finite");
   for (int i = 0; i < needle().nodeCount(); ++i)
     if (!needle().position(i).allFinite()) return fail("the needle positions are not finite");
-  insertion_->update(lambda_, tissue_->positions(), needle_->model());
+  // The insertion's discrete changes (puncture, coupling points added or dropped) once per step: after
+  // its only iteration, or after the converged iterations of a Newton step (convergedStep), which
+  // otherwise could flip the constraints' set from one iteration to the next.
+  if (newton_.maxIterations <= 1) insertion_->update(lambda_, tissue_->positions(), needle_->model());
   report.times.correctiveMotion = msSince(t0);
 
   report.stepFraction = appliedFraction_;

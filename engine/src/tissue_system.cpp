@@ -98,7 +98,9 @@ Status TissueSystem::freeMotion(const Eigen::VectorXd& externalForce, Eigen::Vec
   } else {
     updateNodalRotations();
   }
-  Eigen::VectorXd b = externalForce.size() == dofCount() ? externalForce : Eigen::VectorXd::Zero(dofCount());
+  Eigen::VectorXd& b = freeForce_;
+  if (externalForce.size() == dofCount()) b = externalForce;
+  else b.setZero(dofCount());
   field_.addForceAtLastRotations(b);  // at x_, from the rotation update above
   for (int node = 0; node < nodeCount(); ++node)
     if (fixed_[static_cast<size_t>(node)]) b.segment<3>(3 * node).setZero();

@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -302,6 +303,128 @@ TEST(ConstraintSolver, DirectPathEqualsGaussSeidelFixedPoint) {
   EXPECT_LT(relativeError(again, a), 1e-9);
 }
 
+// The shaft's friction on one point with a decoupled W: the sticking force λ* = −δ_a / w_a = −0.25 N is
+// kept when within the bound, else the force is the bound against the slip, and the point slips by
+// δ_a + w_a λ_a.
+TEST(ConstraintSolver, ShaftFrictionDecoupled) {
+  const Eigen::Vector3d w(4e-3, 2e-3, 3e-3);
+  const Eigen::Matrix3d W = w.asDiagonal();
+  const Eigen::Vector3d deltaFree(1e-3, -2e-3, 5e-4);  // axial, lateral, lateral
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    double bound, force, slip;
+  };
+  for (const bool direct : {false, true})
+    for (const Case& c : {Case{inf, -0.25, 0.0}, Case{0.5, -0.25, 0.0}, Case{0.25, -0.25, 0.0},
+                          Case{0.1, -0.1, 1e-3 - 4e-3 * 0.1}, Case{0.0, 0.0, 1e-3}}) {
+      auto solver = tightSolver(1e-14, direct);
+      const std::vector<ConstraintBlock> blocks{{ConstraintLaw::ShaftFriction, 0, 3, c.bound}};
+      const Eigen::VectorXd lambda = solveOrFail(solver, W, blocks, deltaFree);
+      EXPECT_NEAR(lambda(0), c.force, 1e-12) << "bound " << c.bound << (direct ? " direct" : " sweeps");
+      EXPECT_NEAR(solver.violation()(0), c.slip, 1e-14) << "bound " << c.bound;
+      EXPECT_NEAR(lambda(1), 1.0, 1e-12);  // the lateral rows stick: −δ / w
+      EXPECT_NEAR(lambda(2), -5e-4 / 3e-3, 1e-12);
+      EXPECT_NEAR(solver.violation()(1), 0.0, 1e-14);
+      EXPECT_NEAR(solver.violation()(2), 0.0, 1e-14);
+    }
+}
+
+// The law is a fixed point whatever the start: from the sticking forces, a bound under them slides.
+TEST(ConstraintSolver, ShaftFrictionIgnoresTheWarmStart) {
+  const Eigen::Vector3d w(4e-3, 2e-3, 3e-3);
+  const Eigen::Matrix3d W = w.asDiagonal();
+  const Eigen::Vector3d deltaFree(1e-3, -2e-3, 5e-4);
+  for (const bool direct : {false, true})
+    for (const double start : {-0.25, 0.1, 7.0}) {
+      auto solver = tightSolver(1e-13, direct);
+      ASSERT_TRUE(solver.prepare(W, {{ConstraintLaw::ShaftFriction, 0, 3, 0.1}}).ok());
+      Eigen::VectorXd lambda(3);
+      lambda << start, 1.0, 0.0;
+      const auto report = solver.solve(deltaFree, lambda);
+      ASSERT_TRUE(report.ok()) << (report.ok() ? "" : report.error());
+      EXPECT_NEAR(lambda(0), -0.1, 1e-11) << "start " << start;
+    }
+}
+
+TEST(ConstraintSolver, ShaftFrictionCoupledLimits) {
+  // Four coupled sliding points: an infinite bound is the bilateral solution of all rows; a zero bound
+  // is the bilateral solution of the lateral rows alone, with no axial force.
+  const int points = 4, n = 3 * points;
+  const Eigen::MatrixXd W = randomSpd(n, 7, 1e-2);
+  const Eigen::VectorXd deltaFree = randomVector(n, 8, 1e-3);
+  for (bool direct : {false, true}) {
+    auto solver = tightSolver(1e-14, direct);
+    const Eigen::VectorXd stick = solveOrFail(
+        solver, W, uniformBlocks(points, ConstraintLaw::ShaftFriction, 3, std::numeric_limits<double>::infinity()),
+        deltaFree);
+    EXPECT_LT(relativeError(stick, W.ldlt().solve(-deltaFree)), 1e-9);
+
+    const Eigen::VectorXd slide =
+        solveOrFail(solver, W, uniformBlocks(points, ConstraintLaw::ShaftFriction, 3, 0.0), deltaFree);
+    std::vector<int> lateral;
+    for (int p = 0; p < points; ++p) lateral.insert(lateral.end(), {3 * p + 1, 3 * p + 2});
+    const Eigen::MatrixXd Wll = W(lateral, lateral);
+    const Eigen::VectorXd expected = Wll.ldlt().solve(-deltaFree(lateral));
+    for (int p = 0; p < points; ++p) EXPECT_EQ(slide(3 * p), 0.0);
+    EXPECT_LT(relativeError(slide(lateral), expected), 1e-9);
+    EXPECT_LT(solver.violation()(lateral).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+// Coulomb's conditions on each axial row, checked from δ and λ alone: |λ_a| ≤ b; inside the bound no
+// slip; at it, the force against the slip. Returns how many points stick and slide.
+std::pair<int, int> expectFrictionLaw(const std::vector<ConstraintBlock>& blocks, const Eigen::VectorXd& delta,
+                                      const Eigen::VectorXd& lambda) {
+  int sticking = 0, sliding = 0;
+  for (const ConstraintBlock& b : blocks) {
+    if (b.law != ConstraintLaw::ShaftFriction) continue;
+    const double l = lambda(b.firstRow), d = delta(b.firstRow);
+    EXPECT_LE(std::abs(l), b.friction * (1 + 1e-9));
+    if (std::abs(l) < b.friction * (1 - 1e-9)) {
+      EXPECT_LT(std::abs(d), 1e-11) << "row " << b.firstRow;
+      ++sticking;
+    } else {
+      EXPECT_LE(l * d, 1e-15) << "row " << b.firstRow;
+      if (std::abs(d) > 1e-11) ++sliding;
+    }
+    EXPECT_LT(delta.segment<2>(b.firstRow + 1).cwiseAbs().maxCoeff(), 1e-11);
+  }
+  return {sticking, sliding};
+}
+
+TEST(ConstraintSolver, ShaftFrictionDirectPathEqualsGaussSeidel) {
+  // Needle base, five coupled sliding points with different bounds, two observation points.
+  std::vector<ConstraintBlock> blocks{{ConstraintLaw::Bilateral, 0, 6}};
+  for (int p = 0; p < 5; ++p) blocks.push_back({ConstraintLaw::ShaftFriction, 6 + 3 * p, 3, 0.02 * p + 0.01});
+  blocks.push_back({ConstraintLaw::Bilateral, 21, 3});
+  blocks.push_back({ConstraintLaw::Bilateral, 24, 2});
+  const int n = 26;
+  const Eigen::MatrixXd W = randomSpd(n, 15, 1e-2);
+  const Eigen::VectorXd deltaFree = randomVector(n, 16, 1e-3);
+  auto iterative = tightSolver(1e-15, false);
+  auto direct = tightSolver(1e-15, true);
+  const Eigen::VectorXd a = solveOrFail(iterative, W, blocks, deltaFree);
+  const Eigen::VectorXd b = solveOrFail(direct, W, blocks, deltaFree);
+  ASSERT_TRUE(direct.direct());
+  EXPECT_LT(relativeError(b, a), 1e-9);
+  const auto [sticking, sliding] = expectFrictionLaw(blocks, direct.violation(), b);
+  EXPECT_GT(sticking, 0);  // both cases occur
+  EXPECT_GT(sliding, 0);
+  // The bilateral rows eliminated (the default) or the active set on the whole W: the same solution.
+  ne::GaussSeidelSettings wholeW = direct.settings();
+  wholeW.eliminateBilateral = false;
+  ne::GaussSeidelSolver whole(wholeW);
+  const Eigen::VectorXd c = solveOrFail(whole, W, blocks, deltaFree);
+  ASSERT_TRUE(whole.direct());
+  EXPECT_LT(relativeError(c, a), 1e-9);
+  EXPECT_LT(relativeError(b, c), 1e-12);
+  Eigen::VectorXd again = Eigen::VectorXd::Constant(n, 123.0);  // a wild warm start: the same answer
+  const auto report = direct.solve(deltaFree, again);
+  ASSERT_TRUE(report.ok());
+  EXPECT_EQ(report->iterations, 1);
+  EXPECT_LT(relativeError(again, a), 1e-9);
+}
+
 TEST(ConstraintSolver, ResolveWithSamePreparedW) {
   // Needle base (bilateral 6), three sliding points, two frictionless contacts, an observation point.
   const std::vector<ConstraintBlock> blocks{
@@ -392,6 +515,8 @@ TEST(ConstraintSolver, RejectsBadInput) {
   expectError(W, {{ConstraintLaw::UnilateralFriction, 0, 3, -0.1}, {ConstraintLaw::Bilateral, 3, 3}},
               "mu_s = -0.1");
   expectError(W, {{ConstraintLaw::Sliding, 0, 3, 1.5}, {ConstraintLaw::Bilateral, 3, 3}}, "outside [0, 1]");
+  expectError(W, {{ConstraintLaw::ShaftFriction, 0, 3, -0.5}, {ConstraintLaw::Bilateral, 3, 3}}, "bound -0.5 N is negative");
+  expectError(W, {{ConstraintLaw::ShaftFriction, 0, 3, std::nan("")}, {ConstraintLaw::Bilateral, 3, 3}}, "not finite");
   expectError(W, {{ConstraintLaw::Unilateral, 0, 3}, {ConstraintLaw::Bilateral, 3, 3}}, "cannot have 3 rows");
 
   Eigen::VectorXd lambda;

@@ -56,7 +56,7 @@ Kind kindOf(const std::string& fullKey) {
   for (const char* side : {"plant.", "controller."}) {
     if (key.rfind(side, 0) == 0) key = key.substr(std::string(side).size());
   }
-  if (key == "name" || key == "solver.tissue" || key == "contact.normal" || key == "loop.mode" || key == "jacobian_markers") return Kind::string;
+  if (key == "name" || key == "solver.tissue" || key == "contact.normal" || key == "axial_law" || key == "loop.mode" || key == "jacobian_markers") return Kind::string;
   if (key == "markers.hold") return Kind::boolean;
   if (key == "tissue.cells" || key == "trajectory.points" || key == "trajectory.paper") return Kind::array;
   return Kind::number;
@@ -74,7 +74,8 @@ engine::Status checkKind(const json& v, const std::string& key, const std::strin
 // "model" holds the keys of one simulation only (applied to both); scenario keys there are mistakes.
 engine::Status checkModelKeys(const json& obj, const std::string& prefix, const std::string& name) {
   static const char* keys[] = {"tissue.E", "tissue.nu", "tissue.cells", "solver.tissue", "solver.step_length", "solver.max_step_move",
-                               "solver.fast_step_limit", "contact.normal", "mu_n", "d_n",
+                               "solver.fast_step_limit", "solver.newton_iterations", "solver.newton_tolerance",
+                               "contact.normal", "axial_law", "mu_n", "d_n",
                                "needle.E", "markers.noise", "markers.latency", "markers.seed", "markers.hold"};
   for (const auto& [k, v] : obj.items()) {
     const std::string key = prefix.empty() ? k : prefix + "." + k;
@@ -141,7 +142,10 @@ nlohmann::ordered_json modelJson(const engine::ModelParameters& m) {
   j["solver"]["step_length"] = m.stepLength;
   j["solver"]["max_step_move"] = m.maxStepMove;
   j["solver"]["fast_step_limit"] = m.fastStepLimit;
+  j["solver"]["newton_iterations"] = m.newtonIterations;
+  j["solver"]["newton_tolerance"] = m.newtonTolerance;
   j["contact"]["normal"] = m.smoothContactNormal ? "smooth" : "facet";
+  j["axial_law"] = m.axialLaw == engine::InsertionParameters::AxialLaw::coulomb ? "coulomb" : "paper";
   j["mu_n"] = m.muN;
   j["d_n"] = m.dN;
   j["needle"]["E"] = m.needleE;

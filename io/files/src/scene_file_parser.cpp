@@ -313,12 +313,21 @@ class SceneParser {
   }
 
   static engine::InsertionParameters insertion(const json& j, const std::string& path) {
-    const Object o(j, path, {"puncture_force", "surface_friction", "axial_resistance", "spacing", "contact_distance"});
+    const Object o(j, path,
+                   {"puncture_force", "surface_friction", "axial_resistance", "axial_law", "shaft_friction", "spacing",
+                    "contact_distance"});
     engine::InsertionParameters p;
     p.punctureForce = optionalNumber(o, "puncture_force", p.punctureForce, Bound::Positive);
     p.surfaceFriction = optionalNumber(o, "surface_friction", p.surfaceFriction, Bound::NonNegative);
     p.axialResistance = optionalNumber(o, "axial_resistance", p.axialResistance, Bound::NonNegative);
     if (p.axialResistance > 1.0) fail(o.path("axial_resistance"), "must lie in [0, 1], got " + formatNumber(p.axialResistance));
+    p.shaftFriction = optionalNumber(o, "shaft_friction", p.shaftFriction, Bound::NonNegative);
+    if (o.has("axial_law")) {
+      const json& l = o["axial_law"];
+      if (l == "paper") p.axialLaw = engine::InsertionParameters::AxialLaw::paper;
+      else if (l == "coulomb") p.axialLaw = engine::InsertionParameters::AxialLaw::coulomb;
+      else fail(o.path("axial_law"), "must be \"paper\" or \"coulomb\", got " + describe(l));
+    }
     p.spacing = optionalNumber(o, "spacing", p.spacing, Bound::Positive);
     p.contactDistance = optionalNumber(o, "contact_distance", p.contactDistance, Bound::Positive);
     if (Status st = p.validate(); !st) fail(path, st.error());
@@ -334,7 +343,21 @@ class SceneParser {
   static void solver(const json& j, const std::string& path, engine::SceneDescription& d) {
     const Object o(j, path,
                    {"max_iterations", "tolerance", "warm_start", "direct_linear", "eliminate_bilateral", "regularisation",
-                    "block_regularisation", "symmetry_tolerance", "tissue_solver"});
+                    "block_regularisation", "symmetry_tolerance", "tissue_solver", "newton_iterations",
+                    "newton_displacement_tolerance", "newton_force_tolerance", "newton_max_subdivisions", "needle_tangent"});
+    engine::NewtonSettings& n = d.newton;
+    if (o.has("newton_iterations")) n.maxIterations = integer(o["newton_iterations"], o.path("newton_iterations"), 1);
+    n.displacementTolerance =
+        optionalNumber(o, "newton_displacement_tolerance", n.displacementTolerance, Bound::Positive);
+    n.forceTolerance = optionalNumber(o, "newton_force_tolerance", n.forceTolerance, Bound::Positive);
+    if (o.has("newton_max_subdivisions"))
+      n.maxSubdivisions = integer(o["newton_max_subdivisions"], o.path("newton_max_subdivisions"), 0);
+    if (o.has("needle_tangent")) {
+      const json& t = o["needle_tangent"];
+      if (t == "material") d.needleTangent = engine::BeamTangent::material;
+      else if (t == "full") d.needleTangent = engine::BeamTangent::full;
+      else fail(o.path("needle_tangent"), "must be \"material\" or \"full\", got " + describe(t));
+    }
     if (o.has("tissue_solver")) {
       const json& m = o["tissue_solver"];
       if (m == "exact") d.tissueSolver = engine::TissueSolverMode::exact;

@@ -41,6 +41,12 @@ struct ModelParameters {
   double stepLength = 0.7;   // solver.step_length: α of SceneDescription::stepLength, (0, 1]
   double maxStepMove = 0.0;  // solver.max_step_move [m]: SceneDescription::maxStepMove (0: off)
   double fastStepLimit = 0.0;  // solver.fast_step_limit [m]: SceneDescription::fastStepLimit (0: off)
+  // solver.newton_iterations: SceneDescription::newton.maxIterations (1: the one-step scheme), and
+  // solver.newton_tolerance [m]: its displacement tolerance.
+  int newtonIterations = 1;
+  // axial_law: paper | coulomb (InsertionParameters::axialLaw).
+  InsertionParameters::AxialLaw axialLaw = InsertionParameters::AxialLaw::paper;
+  double newtonTolerance = 1e-6;
   bool smoothContactNormal = false;  // contact.normal: facet (false) | smooth, InsertionParameters::smoothNormal
   double muN = 0.1;          // mu_n
   double dN = 0.007;         // d_n [m] (the paper prints 0.007 mm: a unit slip, see its 5–40 mm sweep)
@@ -104,7 +110,8 @@ Scenario paperScenario();
 std::vector<Vec3> paperTrajectory(double depth = 0.080, double lateralOffset = 0.010, int points = 17);
 
 // Sets one value by its dotted key. Model keys (tissue.E, tissue.nu, tissue.cells "24,6,3",
-// solver.tissue, solver.step_length, solver.max_step_move, solver.fast_step_limit, contact.normal (facet|smooth), mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed,
+// solver.tissue, solver.step_length, solver.max_step_move, solver.fast_step_limit, solver.newton_iterations,
+// solver.newton_tolerance, axial_law (paper|coulomb), contact.normal (facet|smooth), mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed,
 // markers.hold) apply to both simulations, or to one with the prefix "plant." or "controller.";
 // scenario keys: name, trajectory.points "x,y,z;x,y,z;...", trajectory.paper "depth,offset", obstacle
 // "x,y,z,r" or "none", max_commands, controller.eta, controller.max_speed, controller.jacobian_markers

@@ -23,13 +23,21 @@ enum class ConstraintLaw {
   // the Gauss-Seidel increment by μ_n instead (an under-relaxation whose fixed point is sticking);
   // docs/validation.md, "Known deviations", says why that is not used.
   Sliding,
+  // Three rows like Sliding, with rate-independent friction on the axial row (docs/mechanics.md): a bound
+  // b ≥ 0 [N] (∞: sticks); the point sticks (δ_a = 0) while its force stays within ±b, and slides at the
+  // bound, against the slip, beyond it. b is the shaft's friction per unit length times the length a
+  // point stands for (InsertionParameters::shaftFrictionPerLength). Unlike Sliding, its drag does not
+  // scale with the step size.
+  ShaftFriction,
 };
 
 struct ConstraintBlock {
   ConstraintLaw law = ConstraintLaw::Bilateral;
   int firstRow = 0;
   int rows = 1;
-  double friction = 0.0;  // μ_s (UnilateralFriction, ≥ 0) or μ_n (Sliding, in [0, 1]); 0 otherwise
+  // μ_s (UnilateralFriction, ≥ 0), μ_n (Sliding, in [0, 1]) or the axial bound b [N] (ShaftFriction, ≥ 0,
+  // may be ∞); 0 otherwise.
+  double friction = 0.0;
 };
 
 }  // namespace needlesteer::engine

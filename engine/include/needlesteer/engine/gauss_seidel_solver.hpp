@@ -12,7 +12,10 @@
 // point of the sweep solves a linear system: prepare() also LU-factorises it and solve() becomes
 // two triangular solves followed by one verifying sweep. Gauss-Seidel needs thousands of sweeps
 // on such a W (the free needle's rigid modes couple every row), so this is the path that keeps the
-// re-solves cheap.
+// re-solves cheap. With ShaftFriction blocks instead of Sliding ones the problem is a convex quadratic one
+// with bounds: solve() is exact too, by an active set on the Schur complement of those rows
+// (boxed_active_set.hpp: which points stick and which slide at their bound, one Cholesky solve a guess,
+// starting from the warm start's guess), followed by one verifying sweep.
 //
 // When the blocks are Bilateral and contacts (Unilateral, UnilateralFriction), without Sliding (the
 // needle's tip on the foam before the puncture, the robot's base and the markers held), the bilateral
@@ -27,6 +30,7 @@
 #include <Eigen/LU>
 #include <vector>
 
+#include "needlesteer/engine/boxed_active_set.hpp"
 #include "needlesteer/engine/constraint_block.hpp"
 #include "needlesteer/engine/result.hpp"
 
@@ -118,12 +122,17 @@ class GaussSeidelSolver {
     Eigen::MatrixXd otherToLinear;                    // W_NL (contacts) or M_NL (direct)
     Eigen::MatrixXd W;                                // W̃ (contacts)
     Eigen::PartialPivLU<Eigen::MatrixXd> schur;       // M_NN − M_NL W_LL⁻¹ W_LN (direct)
+    bool boxedDirect = false;                         // the direct path of ShaftFriction rows ...
+    detail::BoxedActiveSet boxed;                     // ... on W_NN − W_NL W_LL⁻¹ W_LN
     std::vector<ConstraintBlock> blocks;              // the contact blocks, rows renumbered in N
     std::vector<BlockData> data;
     Eigen::VectorXd linearFree, delta, lambda;  // work: W_LL⁻¹ (rhs of L), δ̃ or rhs of N, λ_N
   };
 
   void prepareDirect();
+  void prepareBoxed();
+  // False when the active set did not settle.
+  bool solveBoxed(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda);
   void prepareReduced(double epsilon);
   // Splits the rows into L (the bilateral blocks) and N (the others), factorises W_LL and forms
   // W_LL⁻¹ W_LN; false when either set is empty or W_LL is not clearly positive definite.

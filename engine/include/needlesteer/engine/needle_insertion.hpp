@@ -3,9 +3,11 @@
 //  - Before puncture, H_φ: a unilateral contact with Coulomb friction (μ_s) between the needle tip and
 //    the closest point of the tissue surface. Puncture happens when the contact force exceeds p_f.
 //  - After puncture, H_ψ: sliding constraints along the inserted shaft, one every d_n, each embedded in
-//    a tetrahedron by barycentric coordinates, re-projected onto the current shaft every step, with an
-//    axial resistance μ_n ∈ [0, 1] and two bilateral lateral rows, acting once the shaft has covered
-//    the point by InsertionParameters::activationLength; removed on retraction.
+//    a tetrahedron by barycentric coordinates, re-projected onto the current shaft every step, with
+//    rate-independent axial friction (stick below a bound, slide at it: constraint_block.hpp) and two
+//    bilateral lateral rows, acting once the shaft has covered the point by
+//    InsertionParameters::activationLength; removed on retraction.
+#include <optional>
 #include <vector>
 
 #include "needlesteer/engine/constraint_context.hpp"
@@ -19,7 +21,19 @@ namespace needlesteer::engine {
 struct InsertionParameters {
   double punctureForce = 0.02;    // p_f [N]
   double surfaceFriction = 0.1;   // μ_s
-  double axialResistance = 0.1;   // μ_n ∈ [0, 1]
+  // μ_n ∈ [0, 1], the paper's "penetration resistance along the shaft (0 no friction, 1 sticking)".
+  double axialResistance = 0.1;
+  // The law of the axial rows (docs/mechanics.md): paper, the axial force is μ_n times the force that would
+  // stick the point (ConstraintLaw::Sliding; a viscosity per step, whose drag scales with the step size),
+  // or coulomb, rate-independent friction bounded by f d_n a point (ConstraintLaw::ShaftFriction), with
+  // f = shaftFrictionPerLength().
+  enum class AxialLaw { paper, coulomb };
+  AxialLaw axialLaw = AxialLaw::paper;
+  // coulomb: f [N/m] ≥ 0 given directly (a friction per unit length measured on a real foam); < 0: from
+  // μ_n, f = μ_n / (1 − μ_n) × p_f / d_n: the only force and length of the paper's interaction model, and
+  // a map that keeps its two ends (0: no friction, 1: f = ∞, sticking). At μ_n = 0.5 each d_n of inserted
+  // shaft holds at most p_f.
+  double shaftFriction = -1.0;
   double spacing = 0.007;         // d_n [m]
   double contactDistance = 1e-3;  // the tip–surface contact is active below this gap [m]
   // A coupling point is created at the tip; its sliding rows act once the shaft has covered it by this
@@ -41,6 +55,8 @@ struct InsertionParameters {
   // from facet to facet, it stays on the surface and punctures it at p_f (docs/validation.md).
   bool smoothNormal = false;
   Status validate() const;
+  // f [N/m], as above; each coupling point's axial force is bounded by f d_n.
+  double shaftFrictionPerLength() const;
 };
 
 // Where a coupling point projects on the shaft: beam `beam`, parameter s ∈ [0, 1] along it.
@@ -69,6 +85,15 @@ class NeedleInsertion {
   // add a coupling point when the tip has advanced d_n past the last one, drop those the tip has
   // retracted behind.
   void update(const Eigen::VectorXd& lambda, const Eigen::Matrix3Xd& tissue, const CorotationalBeamModel& needle);
+  // A new step (or sub-step) begins: each coupling point is projected onto the shaft again at its next
+  // define(), and that material point of the shaft (its beam and parameter) is kept through the Newton
+  // iterations of the step, so that the axial rows measure the slip over the whole step (Coulomb's
+  // stick is no slip over the step; re-projecting at every iteration would let a sticking point creep).
+  // The tip's contact keeps its surface point (triangle and weights) through the step the same way.
+  void beginStep() {
+    anchors_.clear();
+    contactAnchor_.reset();
+  }
   // Force of the tip contact in the last solve [N] (0 when inactive).
   double contactForce() const { return contactForce_; }
 
@@ -80,6 +105,8 @@ class NeedleInsertion {
   void restoreState(const State& s) {
     punctured_ = s.punctured;
     points_ = s.points;
+    anchors_.clear();  // projected again at the next define()
+    contactAnchor_.reset();
   }
 
   static ShaftPoint projectOnShaft(const CorotationalBeamModel& needle, const Vec3& p);
@@ -99,6 +126,9 @@ class NeedleInsertion {
   InsertionParameters params_;
   bool punctured_ = false;
   std::vector<EmbeddedPoint> points_;
+  std::vector<ShaftPoint> anchors_;
+  std::optional<SurfacePoint> contactAnchor_;  // the tip contact's surface point this step
+  Vec3 stepStartOffset_ = Vec3::Zero();       // tip − that point, when it was taken  // per coupling point, its material point on the shaft this step (beam −1: none yet)
   // Rows of this step.
   int contactRow_ = -1;
   SurfacePoint contact_;

@@ -20,12 +20,19 @@ class NeedleSystem {
 
   // x_free = A_n⁻¹ (f_e + f_ext) (eq. 16 with λ = 0).
   Status freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree);
+  // f_e + f_ext of the last free motion: the out-of-balance force before the constraints' forces.
+  const Eigen::VectorXd& freeForce() const { return freeForce_; }
+  // The tangent of the free motion: material (R K Rᵀ, the paper's eq. 11) or full (with the geometric
+  // stiffness, symmetrised: the consistent tangent at equilibrium).
+  void setTangent(BeamTangent tangent) { tangent_ = tangent; }
   // X = A_n⁻¹ B with the factorisation of the last free motion.
   void solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const;
 
  private:
   CorotationalBeamModel model_;
   double kn_ = 1.0;
+  BeamTangent tangent_ = BeamTangent::material;
+  Eigen::VectorXd freeForce_;
   BandedCholesky a_;
   mutable BandedCholesky::RowMajor work_;  // solve()'s right-hand sides, row-major
 };

@@ -1,6 +1,8 @@
 #pragma once
 // Scene: the forward simulation S(X, p_n, p_v, m) of the paper (§III): tissue, needle and the
-// constraints between them, advanced by one damped Newton step per call, in the five phases of §III-D.
+// constraints between them, in the five phases of §III-D. A step is one damped linearised step (the
+// paper's scheme) or, with SceneDescription::newton, iterated to the equilibrium at its robot pose and
+// loads, with the robot's motion and the loads' change sub-divided where it does not converge.
 // Each phase is a public function so that the inverse loop (§IV, Algorithm 1) can reuse A, H, W and
 // the free motion and only re-solve the constraints.
 #include <memory>
@@ -19,6 +21,24 @@
 #include "needlesteer/engine/tissue_system.hpp"
 
 namespace needlesteer::engine {
+
+// How a step reaches its equilibrium (docs/mechanics.md).
+struct NewtonSettings {
+  // 1: one linearised step per call (the paper's scheme: an equilibrium is approached over many calls,
+  // so what a plan predicts depends on how many calls it takes). > 1: the five phases are repeated at
+  // the same robot pose and loads (tissue and needle re-linearised, the constraints redefined and
+  // re-solved) until converged, at most this many times.
+  int maxIterations = 1;
+  // Converged: the iteration's largest node move (after the step length) is at most this [m] ...
+  double displacementTolerance = 1e-6;
+  // ... and its out-of-balance force ‖f_e + f_ext + Hᵀλ‖∞ at the positions it started from, over the
+  // free translational DoFs of tissue and needle, at most this [N].
+  double forceTolerance = 1e-4;
+  // A step that does not converge, or fails, is redone in two halves of the robot's motion and of the
+  // loads' change since the last step, each halved again as needed, down to 2^-maxSubdivisions of it.
+  int maxSubdivisions = 8;
+  Status validate() const;
+};
 
 struct SceneDescription {
   TetMesh mesh;
@@ -56,6 +76,10 @@ struct SceneDescription {
   // (a node moving 14 mm in one step) that the exact retry of that step could no longer undo. 0: off.
   double fastStepLimit = 0.0;
   GaussSeidelSettings solver{};
+  NewtonSettings newton{};
+  // The needle's tangent in the free motion (NeedleSystem::setTangent): material, the paper's R K Rᵀ, or
+  // full (with the geometric stiffness), which Newton needs on a needle bent far by large loads.
+  BeamTangent needleTangent = BeamTangent::material;
   // exact is the reference and the default. warped is ~8x faster per step; on the paper's scene the
   // needle stays within 0.025 mm of exact but tissue points lag by up to 0.12 mm under 10 mm of
   // deformation (tests/engine/scene_modes_slowtest.cpp), over the 0.05 mm budget for a default.
@@ -80,6 +104,13 @@ struct StepReport {
   double contactForce = 0;
   bool exactFallback = false;  // the fast tissue step failed and this step was redone exactly
   double stepFraction = 1.0;   // the fraction of the increment applied (the step length, or less: maxStepMove)
+  // Newton (SceneDescription::newton): iterations of all sub-steps, how many sub-steps the step took, and
+  // the convergence measures of the last iteration (for the one-step scheme: of its only iteration).
+  int iterations = 1;
+  int substeps = 1;
+  double residual = 0;   // out-of-balance force [N]
+  double increment = 0;  // largest node move [m]
+  bool converged = false;
 };
 
 struct SceneState {
@@ -107,11 +138,15 @@ class Scene {
   const Eigen::VectorXd& tissueLoads() const { return tissueLoad_; }
   void setNeedleLoads(Eigen::VectorXd f) { needleLoad_ = std::move(f); }
 
-  // One whole step: the five phases, with roll-back to the state before it on any failure. With a fast
-  // tissue solver (warped, pcg), a failed step is redone once with the exact one before failing. A
-  // failed step also puts the robot pose back to the state's (that of the last step that succeeded,
-  // of restoreState, or the description's needle base): no caller reads a pose the model never reached.
+  // One whole step: the five phases (iterated to equilibrium with SceneDescription::newton), with
+  // roll-back to the state before it on any failure. With a fast tissue solver (warped, pcg), a failed
+  // iteration is redone once with the exact one before failing. A failed step also puts the robot pose
+  // back to the state's (that of the last step that succeeded, of restoreState, or the description's
+  // needle base): no caller reads a pose the model never reached. The loads set since the last step
+  // are kept for the next one.
   Result<StepReport> step();
+  const NewtonSettings& newtonSettings() const { return newton_; }
+  void setNewtonSettings(const NewtonSettings& s) { newton_ = s; }
 
   // The phases (§III-D), in order.
   Status freeMotion();                 // 1. x_free = A⁻¹ b (eq. 16, 17)
@@ -150,7 +185,16 @@ class Scene {
  private:
   Scene() = default;
   Result<StepReport> attemptStep();
+  Result<StepReport> iteration();  // attemptStep(), redone exactly once after a failed fast one
+  Result<StepReport> convergedStep();
+  // Newton at the current pose and loads; adds its iterations to `total`.
+  Status converge(StepReport& total);
+  double outOfBalance() const;  // of the last iteration, see NewtonSettings::forceTolerance
   SceneState rollback_;  // attemptStep()'s state before the step
+  SceneState stepStart_, substepStart_;
+  NewtonSettings newton_;
+  double lastLargestMove_ = 0;  // the whole increment's largest node move, of the last corrective motion
+  Eigen::VectorXd appliedTissueLoad_, appliedNeedleLoad_;  // the loads the state is in equilibrium with
 
   std::unique_ptr<TissueSystem> tissue_;
   std::unique_ptr<NeedleSystem> needle_;

@@ -60,6 +60,9 @@ class TissueSystem {
 
   // Free motion (eq. 17 with λ = 0): rotations, then x_free = A_v⁻¹ (f_e + f_ext).
   Status freeMotion(const Eigen::VectorXd& externalForce, Eigen::VectorXd& xFree);
+  // f_e + f_ext of the last free motion (zero on the fixed nodes): the out-of-balance force at the
+  // positions it started from, before the constraints' forces.
+  const Eigen::VectorXd& freeForce() const { return freeForce_; }
   // W_v = H_v A_v⁻¹ H_vᵀ for this step's H_v (rows × 3N); keeps what response() needs.
   Status compliance(const RowMatrix& hv, Eigen::MatrixXd& wv);
   // dx = A_v⁻¹ H_vᵀ λ with the H_v of the last compliance().
@@ -93,6 +96,7 @@ class TissueSystem {
 
   CorotationalTetraForceField field_;
   Eigen::Matrix3Xd x_;
+  Eigen::VectorXd freeForce_;
   std::vector<char> fixed_;
   Eigen::VectorXd regularisation_;
   Eigen::SparseMatrix<double> a_;
