@@ -306,16 +306,21 @@ bool GaussSeidelSolver::solveBoxed(const Eigen::VectorXd& deltaFree, Eigen::Vect
     lambda = r.lambda;
     return true;
   }
-  r.linearFree = -deltaFree(r.linearRows);
-  solveLinear(r.linearFactor, r.linearFree);  // y = −W_LL⁻¹ δ_L
-  r.delta = deltaFree(r.otherRows);
-  r.delta.noalias() += r.otherToLinear * r.linearFree;  // δ̃ = δ_N − W_NL W_LL⁻¹ δ_L
+  reduceFree(deltaFree);
   if (warm) r.lambda = lambda(r.otherRows);  // the first guess of which points slide
   else r.lambda.resize(0);
   if (!r.boxed.solve(r.delta, r.lambda)) return false;
   lambda.resize(n);
   backSubstitute(lambda);
   return true;
+}
+
+void GaussSeidelSolver::reduceFree(const Eigen::VectorXd& deltaFree) {
+  Reduced& r = reduced_;
+  r.linearFree = -deltaFree(r.linearRows);
+  solveLinear(r.linearFactor, r.linearFree);  // y = −W_LL⁻¹ δ_L
+  r.delta = deltaFree(r.otherRows);
+  r.delta.noalias() += r.otherToLinear * r.linearFree;  // δ̃ = δ_N − W_NL W_LL⁻¹ δ_L
 }
 
 bool GaussSeidelSolver::eliminateBilateral() {
@@ -396,11 +401,8 @@ void GaussSeidelSolver::prepareReduced(double epsilon) {
 
 bool GaussSeidelSolver::solveReduced(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda) {
   Reduced& r = reduced_;
-  r.linearFree = -deltaFree(r.linearRows);
-  solveLinear(r.linearFactor, r.linearFree);  // y = −W_LL⁻¹ δ_L
-  r.delta = deltaFree(r.otherRows);
-  r.delta.noalias() += r.otherToLinear * r.linearFree;  // δ̃ = δ_N − W_NL W_LL⁻¹ δ_L
-  r.lambda = lambda(r.otherRows);                        // the warm start
+  reduceFree(deltaFree);
+  r.lambda = lambda(r.otherRows);  // the warm start
   bool finite = true;
   bool converged = false;
   for (int it = 0; it < settings_.maxIterations && finite && !converged; ++it)

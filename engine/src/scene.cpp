@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <sstream>
 
 namespace needlesteer::engine {
@@ -107,8 +106,10 @@ void Scene::buildConstraintJacobian() {
 }
 
 Status Scene::computeCompliance() {
-  const auto hn = rows_.needleJacobian(needle_->dofCount());
-  const auto hv = rows_.tissueJacobian(tissue_->dofCount());
+  hn_ = rows_.needleJacobian(needle_->dofCount());
+  hv_ = rows_.tissueJacobian(tissue_->dofCount());
+  const auto& hn = hn_;
+  const auto& hv = hv_;
   // A_n⁻¹ H_nᵀ for the rows that touch the needle only (the observation rows, most of them, do not):
   // the same columns, column by column, as solving for all of them, without the zero ones.
   needleRows_.clear();
@@ -201,9 +202,9 @@ Result<StepReport> Scene::iteration() {
 
 double Scene::outOfBalance() const {
   Eigen::VectorXd rt = tissue_->freeForce(), rn = needle_->freeForce();
-  if (rows_.rows() > 0 && lambda_.size() == rows_.rows()) {
-    rt.noalias() += rows_.tissueJacobian(tissue_->dofCount()).transpose() * lambda_;
-    rn.noalias() += rows_.needleJacobian(needle_->dofCount()).transpose() * lambda_;
+  if (rows_.rows() > 0 && lambda_.size() == rows_.rows()) {  // H of this iteration, from computeCompliance
+    rt.noalias() += hv_.transpose() * lambda_;
+    rn.noalias() += hn_.transpose() * lambda_;
   }
   double r = 0;
   for (int n = 0; n < tissue_->nodeCount(); ++n)

@@ -249,28 +249,33 @@ TEST(ConstraintSolver, SlidingLawIgnoresTheWarmStartAndTheTolerance) {
   }
 }
 
-TEST(ConstraintSolver, SlidingLawCoupledLimits) {
-  // Four coupled sliding points: μ_n = 1 is the bilateral solution of all rows; μ_n = 0 is the
-  // bilateral solution of the lateral rows alone, with no axial force.
+TEST(ConstraintSolver, SlidingLawsCoupledLimits) {
+  // Four coupled sliding points, under either axial law: sticking (μ_n = 1, or an infinite bound) is the
+  // bilateral solution of all rows; sliding freely (μ_n = 0, or a zero bound) is the bilateral solution of
+  // the lateral rows alone, with no axial force.
   const int points = 4, n = 3 * points;
   const Eigen::MatrixXd W = randomSpd(n, 7, 1e-2);
   const Eigen::VectorXd deltaFree = randomVector(n, 8, 1e-3);
-  for (bool direct : {false, true}) {
-    auto solver = tightSolver(1e-14, direct);
-    const Eigen::VectorXd stick =
-        solveOrFail(solver, W, uniformBlocks(points, ConstraintLaw::Sliding, 3, 1.0), deltaFree);
-    EXPECT_LT(relativeError(stick, W.ldlt().solve(-deltaFree)), 1e-9);
+  struct Limits {
+    ConstraintLaw law;
+    double stick, slide;
+  };
+  for (const Limits& l : {Limits{ConstraintLaw::Sliding, 1.0, 0.0},
+                          Limits{ConstraintLaw::ShaftFriction, std::numeric_limits<double>::infinity(), 0.0}})
+    for (bool direct : {false, true}) {
+      auto solver = tightSolver(1e-14, direct);
+      const Eigen::VectorXd stick = solveOrFail(solver, W, uniformBlocks(points, l.law, 3, l.stick), deltaFree);
+      EXPECT_LT(relativeError(stick, W.ldlt().solve(-deltaFree)), 1e-9);
 
-    const Eigen::VectorXd slide =
-        solveOrFail(solver, W, uniformBlocks(points, ConstraintLaw::Sliding, 3, 0.0), deltaFree);
-    std::vector<int> lateral;
-    for (int p = 0; p < points; ++p) lateral.insert(lateral.end(), {3 * p + 1, 3 * p + 2});
-    const Eigen::MatrixXd Wll = W(lateral, lateral);
-    const Eigen::VectorXd expected = Wll.ldlt().solve(-deltaFree(lateral));
-    for (int p = 0; p < points; ++p) EXPECT_EQ(slide(3 * p), 0.0);
-    EXPECT_LT(relativeError(slide(lateral), expected), 1e-9);
-    EXPECT_LT(solver.violation()(lateral).cwiseAbs().maxCoeff(), 1e-12);
-  }
+      const Eigen::VectorXd slide = solveOrFail(solver, W, uniformBlocks(points, l.law, 3, l.slide), deltaFree);
+      std::vector<int> lateral;
+      for (int p = 0; p < points; ++p) lateral.insert(lateral.end(), {3 * p + 1, 3 * p + 2});
+      const Eigen::MatrixXd Wll = W(lateral, lateral);
+      const Eigen::VectorXd expected = Wll.ldlt().solve(-deltaFree(lateral));
+      for (int p = 0; p < points; ++p) EXPECT_EQ(slide(3 * p), 0.0);
+      EXPECT_LT(relativeError(slide(lateral), expected), 1e-9);
+      EXPECT_LT(solver.violation()(lateral).cwiseAbs().maxCoeff(), 1e-12);
+    }
 }
 
 TEST(ConstraintSolver, DirectPathEqualsGaussSeidelFixedPoint) {
@@ -344,31 +349,6 @@ TEST(ConstraintSolver, ShaftFrictionIgnoresTheWarmStart) {
       ASSERT_TRUE(report.ok()) << (report.ok() ? "" : report.error());
       EXPECT_NEAR(lambda(0), -0.1, 1e-11) << "start " << start;
     }
-}
-
-TEST(ConstraintSolver, ShaftFrictionCoupledLimits) {
-  // Four coupled sliding points: an infinite bound is the bilateral solution of all rows; a zero bound
-  // is the bilateral solution of the lateral rows alone, with no axial force.
-  const int points = 4, n = 3 * points;
-  const Eigen::MatrixXd W = randomSpd(n, 7, 1e-2);
-  const Eigen::VectorXd deltaFree = randomVector(n, 8, 1e-3);
-  for (bool direct : {false, true}) {
-    auto solver = tightSolver(1e-14, direct);
-    const Eigen::VectorXd stick = solveOrFail(
-        solver, W, uniformBlocks(points, ConstraintLaw::ShaftFriction, 3, std::numeric_limits<double>::infinity()),
-        deltaFree);
-    EXPECT_LT(relativeError(stick, W.ldlt().solve(-deltaFree)), 1e-9);
-
-    const Eigen::VectorXd slide =
-        solveOrFail(solver, W, uniformBlocks(points, ConstraintLaw::ShaftFriction, 3, 0.0), deltaFree);
-    std::vector<int> lateral;
-    for (int p = 0; p < points; ++p) lateral.insert(lateral.end(), {3 * p + 1, 3 * p + 2});
-    const Eigen::MatrixXd Wll = W(lateral, lateral);
-    const Eigen::VectorXd expected = Wll.ldlt().solve(-deltaFree(lateral));
-    for (int p = 0; p < points; ++p) EXPECT_EQ(slide(3 * p), 0.0);
-    EXPECT_LT(relativeError(slide(lateral), expected), 1e-9);
-    EXPECT_LT(solver.violation()(lateral).cwiseAbs().maxCoeff(), 1e-12);
-  }
 }
 
 // Coulomb's conditions on each axial row, checked from δ and λ alone: |λ_a| ≤ b; inside the bound no

@@ -131,6 +131,8 @@ class GaussSeidelSolver {
 
   void prepareDirect();
   void prepareBoxed();
+  // y = −W_LL⁻¹ δ_L into reduced_.linearFree and δ̃ = δ_N + W_NL y into reduced_.delta.
+  void reduceFree(const Eigen::VectorXd& deltaFree);
   // False when the active set did not settle.
   bool solveBoxed(const Eigen::VectorXd& deltaFree, Eigen::VectorXd& lambda);
   void prepareReduced(double epsilon);

@@ -216,6 +216,7 @@ class Scene {
   int observationRow_ = 0;
   Eigen::VectorXd tissueLoad_, needleLoad_;
   Eigen::VectorXd tissueFree_, needleFree_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> hn_, hv_;  // H_n and H_v of the last computeCompliance
   Eigen::MatrixXd needleResponse_;  // A_n⁻¹ H_nᵀ
   std::vector<int> needleRows_;     // the rows of H with needle entries ...
   Eigen::MatrixXd needleRhs_, needleSolved_;  // ... their H_nᵀ columns and A_n⁻¹ of them
