@@ -162,7 +162,10 @@ Status Scene::correctiveMotion(const Eigen::VectorXd& lambda) {
       const double m = dx.segment<3>(stride * n).norm();
       if (m > moveLimit)
         return makeError(std::string("the ") + what + " node " + std::to_string(n) + " would move " +
-                         std::to_string(m * 1e3) + " mm in one step (divergence)");
+                         std::to_string(m * 1e3) + " mm in one step (divergence)" +
+                         (newton_.maxIterations > 1 ? ""
+                                                    : "; a large load or motion needs steps iterated to "
+                                                      "equilibrium (solver newton_iterations > 1)"));
       largest = std::max(largest, m);
     }
     return {};

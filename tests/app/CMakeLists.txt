@@ -30,6 +30,27 @@ set_tests_properties(cli.solve.json PROPERTIES LABELS unit PASS_REGULAR_EXPRESSI
 add_test(NAME cli.solve.human COMMAND ${_cli} solve ${_scenes}/cantilever_needle.json --steps 5)
 set_tests_properties(cli.solve.human PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "5 steps.*Final positions \\[mm\\]:.*needle_tip.*Punctured: no.*robot_base +bilateral.*Timings per step \\[ms\\].*total")
+# The elastica through solve (issue 17): a constant tip dead load of PL²/EI = 1, 2, 5, 10 on the paper's needle,
+# in one step; the tip within 0.5 % of Bisshopp & Drucker's w/L and u/L (x = L(1 − u/L), z = −L w/L, L = 0.12 m).
+# ALPHA|X_MIN|X_MAX|Z_MIN|Z_MAX, from w/L 0.30172, 0.49346, 0.71379, 0.81061 and u/L 0.05643, 0.16064, 0.38763, 0.55500.
+foreach(_case "1|0.1131945|0.1132622|-0.0363874|-0.0360254" "2|0.1006268|0.1008196|-0.0595113|-0.0589191"
+              "5|0.0732518|0.0737170|-0.0860831|-0.0852265" "10|0.0530670|0.0537330|-0.0977596|-0.0967868")
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _alpha)
+  list(GET _parts 1 _xmin)
+  list(GET _parts 2 _xmax)
+  list(GET _parts 3 _zmin)
+  list(GET _parts 4 _zmax)
+  add_test(NAME cli.solve.elastica_alpha${_alpha} COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+    "-DARGS=solve;${_scenes}/elastica_alpha${_alpha}.json;--json"
+    "-DCHECKS=newton.converged=ON|points.needle_tip.position_m.0>=${_xmin}|points.needle_tip.position_m.0<=${_xmax}|points.needle_tip.position_m.2>=${_zmin}|points.needle_tip.position_m.2<=${_zmax}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json_bounds.cmake)
+  set_tests_properties(cli.solve.elastica_alpha${_alpha} PROPERTIES LABELS unit)
+endforeach()
+# One linearised step (the paper's scheme, the default) cannot take that load: rolled back, saying what would.
+needlesteer_cli_exit_test(cli.solve.elastica_one_step 1 "solve;${_scenes}/elastica_alpha1_one_step.json")
+set_tests_properties(cli.solve.elastica_one_step PROPERTIES PASS_REGULAR_EXPRESSION
+  "step 1 of 1: simulation step rolled back: the needle node [0-9]+ would move [0-9.]+ mm in one step \\(divergence\\); a large load or motion needs steps iterated to equilibrium \\(solver newton_iterations > 1\\)")
 needlesteer_cli_exit_test(cli.solve.bad_scene 1 "solve;${_scenes}/bad_negative.json")
 set_tests_properties(cli.solve.bad_scene PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "exit 1: needlesteer-cli: solve: [^\n]*bad_negative.json: /needle/outer_diameter: must be > 0, got -1")
