@@ -103,9 +103,6 @@ Pose InverseController::perturbed(const Pose& x, int i) const {
 }
 
 Status InverseController::forwardStep(const Pose& pose, CommandTimes& times) {
-  // p̄ for the next Jacobian: the needle and tissue before this step.
-  if (Status st = prevNeedle_.restoreState(scene_->needle().saveState()); !st) return st;
-  prevTissue_ = scene_->tissue().positions();
   if (settings_.keepMotionReference) {
     prevFull_ = scene_->saveState();
     prevObservations_ = scene_->observations().observations();
@@ -113,6 +110,11 @@ Status InverseController::forwardStep(const Pose& pose, CommandTimes& times) {
   scene_->setRobotPose(pose);
   auto r = scene_->step();  // a failed step puts the robot pose back too
   if (!r) return makeError(r.error());
+  // p̄ for the next Jacobian: the needle and tissue that the step's last linearisation was made about
+  // (before the step; with Newton steps, before the last iteration, i.e. at the converged state).
+  const SceneState& linearised = scene_->linearisationState();
+  if (Status st = prevNeedle_.restoreState(linearised.needle); !st) return st;
+  prevTissue_ = linearised.tissue;
   times.fm += r->times.freeMotion;
   times.cd += r->times.constraintDefinition;
   times.cc += r->times.compliance;
@@ -220,6 +222,12 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
     s.setTissueLoads(std::move(f));
     s.setObservations({});
   }
+  // E after the whole step: the one-step scheme's full increment (the equilibrium its damped steps approach),
+  // or the converged state of a Newton step (a forward difference of the converged nonlinear step).
+  const bool converged = s.newtonSettings().maxIterations > 1;
+  auto afterStep = [&] {
+    return converged ? objective() : objectiveAfter(s.lastNeedleIncrement(), s.lastTissueIncrement());
+  };
   for (int i = 0; i < 6 && failure.empty(); ++i) {
     if (Status st = s.restoreState(*prevFull_); !st) {
       failure = st.error();
@@ -228,7 +236,7 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
     s.setRobotPose(perturbed(pose, i));
     auto r = s.step();
     if (!r) failure = "controller: motion-space step of perturbation " + std::to_string(i) + ": " + r.error();
-    else ei[i] = objectiveAfter(s.lastNeedleIncrement(), s.lastTissueIncrement());  // the whole step
+    else ei[i] = afterStep();
   }
   if (forces) {  // the step's markers and loads back, whatever happened above
     s.setTissueLoads(std::move(loads));
@@ -240,7 +248,7 @@ Result<Jacobian4x6> InverseController::motionSpaceJacobian() {
   auto r = s.step();
   if (!r) return makeError("controller: motion-space reference step: " + r.error());
   if (!failure.empty()) return makeError(failure);
-  const Vec4 e0 = objectiveAfter(s.lastNeedleIncrement(), s.lastTissueIncrement());
+  const Vec4 e0 = afterStep();
   for (int i = 0; i < 6; ++i) j.col(i) = (e0 - ei[i]) / perturbationSize(i);
   if (!j.allFinite()) return makeError("controller: the Jacobian is not finite");
   return j;

@@ -176,6 +176,10 @@ class Scene {
   // full step would have reached is x̄ + these (InverseController reads them).
   const Eigen::VectorXd& lastNeedleIncrement() const { return needleDx_; }
   const Eigen::VectorXd& lastTissueIncrement() const { return tissueDx_; }
+  // The state the last iteration was linearised about, which its increments start from: the state before
+  // the step in the one-step scheme, the state before the last Newton iteration (the converged state to
+  // the tolerance) with SceneDescription::newton.
+  const SceneState& linearisationState() const { return rollback_; }
 
   SceneState saveState() const;
   // The same into s, reusing its storage (every step keeps one to roll back to: 2592 rotations).
