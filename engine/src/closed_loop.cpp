@@ -151,6 +151,12 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     m.newtonIterations = *v;
     return {};
   }
+  if (key == "solver.needle_tangent") {
+    if (value == "material") m.needleTangent = BeamTangent::material;
+    else if (value == "full") m.needleTangent = BeamTangent::full;
+    else return badValue(key, value, "must be material or full");
+    return {};
+  }
   if (key == "solver.newton_tolerance") {
     auto v = parseNumber(key, value);
     if (!v) return makeError(v.error());
@@ -310,6 +316,7 @@ SceneDescription sceneDescription(const ModelParameters& m) {
   d.insertion.axialLaw = m.axialLaw;
   d.newton.maxIterations = m.newtonIterations;
   d.newton.displacementTolerance = m.newtonTolerance;
+  d.needleTangent = m.needleTangent;
   d.insertion.smoothNormal = m.smoothContactNormal;
   return d;
 }

@@ -67,6 +67,10 @@ TEST(Scenario, DottedKeyOverrides) {
   EXPECT_DOUBLE_EQ(s.plant.needleE, 1.5e11);
   EXPECT_DOUBLE_EQ(s.plant.tissueNu, 0.4);
   EXPECT_EQ(s.plant.solver, ne::TissueSolverMode::exact);
+  EXPECT_EQ(s.plant.needleTangent, ne::BeamTangent::material);
+  ASSERT_TRUE(ne::applyOverride(s, "solver.needle_tangent", "full").ok());
+  EXPECT_EQ(s.plant.needleTangent, ne::BeamTangent::full);
+  EXPECT_EQ(ne::sceneDescription(s.controller).needleTangent, ne::BeamTangent::full);
   ASSERT_TRUE(ne::applyOverride(s, "trajectory.points", "0.001,0.03,0.005;0.05,0.032,0.005").ok());
   EXPECT_EQ(s.trajectory.size(), 2u);
   EXPECT_DOUBLE_EQ(s.trajectory[1].y(), 0.032);
@@ -77,6 +81,9 @@ TEST(Scenario, DottedKeyOverrides) {
   bad = ne::applyOverride(s, "plant.mu_n", "2");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().find("mu_n"), std::string::npos) << bad.error();
+  bad = ne::applyOverride(s, "solver.needle_tangent", "geometric");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().find("material or full"), std::string::npos) << bad.error();
   bad = ne::applyOverride(s, "tissue.E", "soft");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().find("tissue.E"), std::string::npos) << bad.error();
