@@ -157,6 +157,12 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     else return badValue(key, value, "must be material or full");
     return {};
   }
+  if (key == "solver.tissue_tangent") {
+    if (value == "material") m.tissueTangent = TissueTangent::material;
+    else if (value == "full") m.tissueTangent = TissueTangent::full;
+    else return badValue(key, value, "must be material or full");
+    return {};
+  }
   if (key == "solver.newton_tolerance") {
     auto v = parseNumber(key, value);
     if (!v) return makeError(v.error());
@@ -317,6 +323,7 @@ SceneDescription sceneDescription(const ModelParameters& m) {
   d.newton.maxIterations = m.newtonIterations;
   d.newton.displacementTolerance = m.newtonTolerance;
   d.needleTangent = m.needleTangent;
+  d.tissueTangent = m.tissueTangent;
   d.insertion.smoothNormal = m.smoothContactNormal;
   return d;
 }

@@ -279,13 +279,68 @@ void CorotationalTetraForceField::addStiffness(std::vector<Eigen::Triplet<double
   }
 }
 
-Status CorotationalTetraForceField::assembleInto(Eigen::SparseMatrix<double>& k, double scale) const {
+Mat12 CorotationalTetraForceField::fullTangent(int e) const {
+  const Element& el = elements_[static_cast<size_t>(e)];
+  const Mat3& r = el.rotation;
+  const Mat3& s = el.stretch;
+  Mat12 k;
+  const Mat3 spin = s.trace() * Mat3::Identity() - s;  // (tr S I − S) ω = v for δR = R [ω]×
+  const double scaleOfS = std::max(s.norm(), 1e-300);
+  if (!s.allFinite() || !(std::abs(spin.determinant()) > 1e-8 * scaleOfS * scaleOfS * scaleOfS)) {
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        k.block<3, 3>(3 * a, 3 * b) = r * restStiffness_[static_cast<size_t>(e)].block<3, 3>(3 * a, 3 * b) * r.transpose();
+    return k;
+  }
+  const Mat3 spinInv = spin.inverse();
+  const Mat3 sigma = stressOfStretch(el, s);  // local (co-rotated) stress at the stretch
+  const auto skew = [](const Vec3& w) {
+    Mat3 m;
+    m << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+    return m;
+  };
+  // Column (b, i): δF = e_i g_bᵀ, Y = Rᵀ δF = (Rᵀ e_i) g_bᵀ, skew(Y) = ½ [g_b × Rᵀ e_i]×.
+  for (int b = 0; b < 4; ++b) {
+    const Vec3 gb = el.grad.col(b);
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 ri = r.row(i).transpose();
+      const Mat3 y = ri * gb.transpose();
+      const Vec3 omega = spinInv * gb.cross(ri);
+      const Mat3 w = skew(omega);
+      const Mat3 ds = y - w * s;                          // δ(RᵀF), symmetric to rounding
+      const Mat3 dsSym = 0.5 * (ds + ds.transpose());
+      const Mat3 dsigma = el.lambda * dsSym.trace() * Mat3::Identity() + 2.0 * el.mu * dsSym;
+      const Mat3 dp = r * (w * sigma + dsigma);           // δP of P = R σ
+      for (int a = 0; a < 4; ++a) k.block<3, 1>(3 * a, 3 * b + i) = el.volume * dp * el.grad.col(a);
+    }
+  }
+  return 0.5 * (k + k.transpose());  // the Hessian of the co-rotated energy: symmetric up to rounding
+}
+
+Status CorotationalTetraForceField::assembleInto(Eigen::SparseMatrix<double>& k, double scale,
+                                                 TissueTangent tangent) const {
   if (k.rows() != pattern_.rows() || k.cols() != pattern_.cols() || !k.isCompressed() ||
       k.nonZeros() != pattern_.nonZeros()) {
     return makeError("tissue stiffness: the matrix does not have the pattern of stiffnessPattern()");
   }
   double* values = k.valuePtr();
   std::fill(values, values + k.nonZeros(), 0.0);
+  if (tangent == TissueTangent::full) {
+    for (size_t e = 0; e < elements_.size(); ++e) {
+      const Mat12 ke = scale * fullTangent(static_cast<int>(e));
+      const Element& el = elements_[e];
+      const auto& off = blockOffset_[e];
+      for (int a = 0; a < 4; ++a) {
+        for (int b = 0; b < 4; ++b) {
+          const int strideB = columnStride_[static_cast<size_t>(el.nodes[static_cast<size_t>(b)])];
+          double* ab = values + off[static_cast<size_t>(4 * a + b)];
+          for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 3; ++i) ab[j * strideB + i] += ke(3 * a + i, 3 * b + j);
+        }
+      }
+    }
+    return Status::success();
+  }
   // For isotropic D, block (a, b) of K0 is V (lambda g_a g_b^T + mu g_b g_a^T + mu g_a.g_b I), so
   // R K0_ab R^T needs only h = R g: the same numbers as eq. (11) at a third of the cost.
   for (size_t e = 0; e < elements_.size(); ++e) {

@@ -66,6 +66,7 @@ Result<Scene> Scene::create(SceneDescription d) {
   s.needle_ = std::make_unique<NeedleSystem>(std::move(*needle));
   s.needle_->setRegularisation(d.needleRegularisation);
   s.needle_->setTangent(d.needleTangent);
+  s.tissue_->setTangent(d.tissueTangent);
   s.newton_ = d.newton;
   s.insertion_ = std::make_unique<NeedleInsertion>(d.mesh.tets, d.mesh.surfaceTriangles(), d.insertion,
                                                  d.mesh.restPositions());

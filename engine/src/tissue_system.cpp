@@ -50,8 +50,8 @@ void TissueSystem::setMode(TissueSolverMode mode) {
   restFactorised_ = false;
 }
 
-Status TissueSystem::assembleSystem(Eigen::SparseMatrix<double>& a) const {
-  if (Status st = field_.assembleInto(a); !st) return st;
+Status TissueSystem::assembleSystem(Eigen::SparseMatrix<double>& a, TissueTangent tangent) const {
+  if (Status st = field_.assembleInto(a, 1.0, tangent); !st) return st;
   double* values = a.valuePtr();
   for (int d = 0; d < dofCount(); ++d) values[diagonalIndex_[static_cast<size_t>(d)]] += regularisation_[d];
   // Dirichlet nodes: identity rows and columns, zero right-hand side (their increment is zero).
@@ -63,10 +63,16 @@ Status TissueSystem::assembleSystem(Eigen::SparseMatrix<double>& a) const {
 }
 
 Status TissueSystem::assembleAndFactorise(SparseCholesky& chol) {
-  if (Status st = assembleSystem(a_); !st) return st;
+  if (Status st = assembleSystem(a_, tangent_); !st) return st;
   if (chol.size() != a_.rows())
     if (Status st = chol.analyze(a_); !st) return st;
-  if (Status st = chol.factorize(a_); !st) return makeError("tissue: " + st.error());
+  Status st = chol.factorize(a_);
+  if (!st && tangent_ == TissueTangent::full) {  // not positive definite: this step on R K0 Rᵀ
+    ++tangentFallbacks_;
+    if (Status as = assembleSystem(a_); !as) return as;
+    st = chol.factorize(a_);
+  }
+  if (!st) return makeError("tissue: " + st.error());
   return {};
 }
 

@@ -71,6 +71,8 @@ TEST(Scenario, DottedKeyOverrides) {
   ASSERT_TRUE(ne::applyOverride(s, "solver.needle_tangent", "full").ok());
   EXPECT_EQ(s.plant.needleTangent, ne::BeamTangent::full);
   EXPECT_EQ(ne::sceneDescription(s.controller).needleTangent, ne::BeamTangent::full);
+  ASSERT_TRUE(ne::applyOverride(s, "solver.tissue_tangent", "full").ok());
+  EXPECT_EQ(ne::sceneDescription(s.plant).tissueTangent, ne::TissueTangent::full);
   ASSERT_TRUE(ne::applyOverride(s, "trajectory.points", "0.001,0.03,0.005;0.05,0.032,0.005").ok());
   EXPECT_EQ(s.trajectory.size(), 2u);
   EXPECT_DOUBLE_EQ(s.trajectory[1].y(), 0.032);

@@ -31,8 +31,9 @@ struct Case {
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
-// The paper's scene with the rate-independent law, pushed in 0.5 mm one-step increments to 30 mm, then
-// switched to Newton steps solved far below the finite differences' step; nullopt on failure.
+// The paper's scene with the rate-independent law and the full tangents of needle and tissue, pushed in
+// 0.5 mm one-step increments to 30 mm, then switched to Newton steps solved far below the finite
+// differences' step; nullopt on failure.
 struct Setup {
   ne::Scene scene;
   ne::Trajectory line;  // straight through the foam along the insertion
@@ -41,6 +42,7 @@ std::optional<Setup> insertedConvergedScene(bool markers) {
   auto d = ne::paperSceneDescription();
   d.insertion.axialLaw = ne::InsertionParameters::AxialLaw::coulomb;
   d.needleTangent = ne::BeamTangent::full;
+  d.tissueTangent = ne::TissueTangent::full;
   if (!markers) d.markers.clear();
   auto traj = ne::Trajectory::embed({{0.001, 0.03, 0.005}, {0.1, 0.03, 0.005}}, d.mesh.tets, d.mesh.restPositions());
   EXPECT_TRUE(traj.ok()) << traj.error();
@@ -132,14 +134,15 @@ TEST_P(ConvergedJacobian, BothFormsMatchCentralDifferencesOfTheConvergedModel) {
                 (jc->col(i) - jfd.col(i)).norm() / jfd.col(i).norm(), (jm->col(i) - jfd.col(i)).norm() / jfd.col(i).norm());
   EXPECT_GT(jfd.norm(), 0.5);  // a real Jacobian: pushing the base moves the tip
   // Motion space is a forward difference of the same converged model: O(h) from the central one.
-  // Constraint space re-solves the converged state's linearisation, whose tissue tangent R K₀ Rᵀ lacks the
-  // geometric stiffness: measured 0.2 % and 0.3 % over J, 4.2 % on the sideways column without markers.
+  // Constraint space re-solves the converged state's linearisation with its constraint rows H frozen (their
+  // directions and points do not follow the perturbation): measured 0.20 % and 0.16 % over J with the full
+  // tangents, 2.5 % on the smallest (sideways) column without markers (4.2 % with the tissue's R K₀ Rᵀ).
   // (Before p̄ was the converged state, with Newton steps, both were off by a factor of 10 and more.)
   EXPECT_LT(dm, 0.005);
   EXPECT_LT(dc, 0.01);
   for (int i = 0; i < 6; ++i) {
     EXPECT_LT((jm->col(i) - jfd.col(i)).norm(), 0.01 * jfd.col(i).norm()) << "column " << i;
-    EXPECT_LT((jc->col(i) - jfd.col(i)).norm(), 0.06 * jfd.col(i).norm()) << "column " << i;
+    EXPECT_LT((jc->col(i) - jfd.col(i)).norm(), 0.05 * jfd.col(i).norm()) << "column " << i;
   }
 }
 

@@ -6,6 +6,8 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace ne = needlesteer::engine;
@@ -307,6 +309,48 @@ TEST(TetForceField, ForceIsEquation4AndStiffnessIsItsFrozenRotationTangent) {
   Eigen::SparseMatrix<double> wrong(ff.dofCount(), ff.dofCount());
   wrong.setIdentity();
   EXPECT_FALSE(ff.assembleInto(wrong).ok());
+}
+
+// TissueTangent::full is the derivative of the force itself: central differences of addForce() with the
+// rotations updated at each perturbed state (the polar factor moves with x), on a mesh stretched by 20 %,
+// sheared and turned by 0.7 rad. The frozen-rotation tangent misses the rotation's derivative there.
+TEST(TetForceField, FullTangentIsTheDerivativeOfTheCorotationalForce) {
+  const ne::TetMesh m = ne::makeBoxTetMesh(ne::Vec3(0.02, 0.02, 0.01), {2, 2, 1});
+  Field ff = makeField(m, 5e3, 0.4);
+  const Eigen::Matrix3Xd x0 = positionsOf(m);
+  ne::Mat3 stretch;
+  stretch << 1.2, 0.15, 0.0, 0.0, 0.9, 0.1, 0.05, 0.0, 1.1;
+  std::srand(7);
+  const Eigen::Matrix3Xd x = ne::Mat3(Eigen::AngleAxisd(0.7, ne::Vec3(1, 1, 0).normalized())) * stretch *
+                             (x0 + 0.001 * Eigen::Matrix3Xd::Random(3, m.nodeCount()));
+  ff.updateRotations(x);
+  Eigen::SparseMatrix<double> full = ff.stiffnessPattern(), material = ff.stiffnessPattern();
+  ASSERT_TRUE(ff.assembleInto(full, 1.0, ne::TissueTangent::full).ok());
+  ASSERT_TRUE(ff.assembleInto(material).ok());
+  const Eigen::MatrixXd kFull(full), kMaterial(material);
+  const double h = 1e-7;  // m, against node spacings of 10 mm
+  Eigen::MatrixXd kFd(ff.dofCount(), ff.dofCount());
+  for (int j = 0; j < ff.dofCount(); ++j) {
+    Eigen::VectorXd fp = Eigen::VectorXd::Zero(ff.dofCount()), fm = fp;
+    Eigen::Matrix3Xd xp = x, xm = x;
+    xp(j % 3, j / 3) += h;
+    xm(j % 3, j / 3) -= h;
+    ff.updateRotations(xp);
+    ff.addForce(xp, fp);
+    ff.updateRotations(xm);
+    ff.addForce(xm, fm);
+    kFd.col(j) = -(fp - fm) / (2 * h);
+  }
+  const double errFull = (kFull - kFd).norm() / kFd.norm(), errMaterial = (kMaterial - kFd).norm() / kFd.norm();
+  std::printf("|K_full - K_fd| / |K_fd| = %.3g, |R K0 R^T - K_fd| / |K_fd| = %.3g\n", errFull, errMaterial);
+  EXPECT_LT(errFull, 1e-6);
+  EXPECT_GT(errMaterial, 1e-2);  // the test can tell the two apart
+  EXPECT_LT((kFull - kFull.transpose()).norm(), 1e-12 * kFull.norm());
+  // At rest (R = I, S = I, no stress) both are K0.
+  ff.updateRotations(x0);
+  ASSERT_TRUE(ff.assembleInto(full, 1.0, ne::TissueTangent::full).ok());
+  ASSERT_TRUE(ff.assembleInto(material).ok());
+  EXPECT_LT((Eigen::MatrixXd(full) - Eigen::MatrixXd(material)).norm(), 1e-12 * Eigen::MatrixXd(material).norm());
 }
 
 namespace {

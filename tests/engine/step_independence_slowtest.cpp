@@ -19,13 +19,17 @@ struct Outcome {
   int activePoints = 0;    // coupling points the tip has passed by the activation length (they carry rows)
 };
 
-ne::SceneDescription paperScene(double mu, double youngModulus = 1300.0) {
+ne::SceneDescription paperScene(double mu, double youngModulus = 1300.0, bool fullTangents = false) {
   auto d = ne::paperSceneDescription();
   d.insertion.axialResistance = mu;
   d.materials.assign(1, ne::ElasticMaterial{youngModulus, 0.45});
   d.markers.clear();
   d.insertion.axialLaw = ne::InsertionParameters::AxialLaw::coulomb;
   d.newton.maxIterations = 60;
+  if (fullTangents) {
+    d.tissueTangent = ne::TissueTangent::full;
+    d.needleTangent = ne::BeamTangent::full;
+  }
   return d;
 }
 
@@ -65,9 +69,11 @@ Outcome push(const ne::SceneDescription& d, int steps, double stroke) {
 
 // 40 mm into the paper's foam in 80, 160 and 320 steps (0.5, 0.25, 0.125 mm): with the one-step scheme and
 // the paper's law the nodes next to the shaft moved 2.10, 1.08 and 0.59 mm at mu_n = 0.5 (issue 17).
+// mu_n = 0.9 (b = 0.18 N a point: the foam is dragged along by centimetres) needs the full tangents: with R K0 Rᵀ
+// its Newton steps stall (0.95 a step) just after the puncture.
 TEST(StepIndependence, PaperSceneFoamAndForcesDoNotDependOnTheStep) {
-  for (const double mu : {0.1, 0.5}) {
-    const auto d = paperScene(mu);
+  for (const double mu : {0.1, 0.5, 0.9}) {
+    const auto d = paperScene(mu, 1300.0, mu > 0.6);
     const Outcome a = push(d, 80, 0.040), b = push(d, 160, 0.040), c = push(d, 320, 0.040);
     std::printf("mu_n %.1f: tissue %.4f %.4f %.4f mm, base %.5f %.5f %.5f N, iterations %d %d %d\n", mu,
                 a.tissueAxial * 1e3, b.tissueAxial * 1e3, c.tissueAxial * 1e3, a.baseForce, b.baseForce, c.baseForce,

@@ -153,6 +153,12 @@ TEST(SceneFile, DefaultsAreTheEngineDefaults) {
   EXPECT_DOUBLE_EQ(d.needleRegularisation, def.needleRegularisation);
   EXPECT_DOUBLE_EQ(d.solver.tolerance, def.solver.tolerance);
   EXPECT_EQ(d.tissueSolver, ne::TissueSolverMode::exact);
+  EXPECT_EQ(d.tissueTangent, ne::TissueTangent::material);
+  EXPECT_EQ(d.needleTangent, ne::BeamTangent::material);
+  auto full = nio::parseSceneJson(withBox(R"("solver": { "tissue_tangent": "full", "needle_tangent": "full" },)"), "", "scene.json");
+  ASSERT_TRUE(full.ok()) << full.error();
+  EXPECT_EQ(full->description.tissueTangent, ne::TissueTangent::full);
+  EXPECT_EQ(full->description.needleTangent, ne::BeamTangent::full);
   EXPECT_EQ(f->steps, 1);
   ASSERT_EQ(f->report.size(), 1u);
   EXPECT_EQ(f->report[0].name, "needle_tip");
@@ -205,6 +211,8 @@ TEST(SceneFile, MoreMistakesGetClearMessages) {
       {withBox(R"("solver": { "warm_start": 1 },)"), "/solver/warm_start: must be true or false, got 1"},
       {withBox(R"("solver": { "eliminate_bilateral": "yes" },)"), "/solver/eliminate_bilateral: must be true or false, got string \"yes\""},
       {withBox(R"("solver": { "tissue_solver": "fast" },)"), "/solver/tissue_solver: must be \"exact\", \"warped\" or \"pcg\", got string \"fast\""},
+      {withBox(R"("solver": { "tissue_tangent": "geometric" },)"), "/solver/tissue_tangent: must be \"material\" or \"full\", got string \"geometric\""},
+      {withBox(R"("solver": { "needle_tangent": true },)"), "/solver/needle_tangent: must be \"material\" or \"full\", got true"},
       {withBox(R"("report": ["needle_tip", "tissue_node:18"],)"), "/report/1: \"tissue_node:18\": index 18 is out of range [0, 18)"},
       {withBox(R"("report": ["needle_top"],)"), "/report/0: unknown point \"needle_top\""},
       {withBox(R"("loads": { "needle": [{ "node": 29, "force": [0, 0, 1] }] },)"), "/loads/needle/0/node: needle node 29 is out of range [0, 29)"},

@@ -344,7 +344,8 @@ class SceneParser {
     const Object o(j, path,
                    {"max_iterations", "tolerance", "warm_start", "direct_linear", "eliminate_bilateral", "regularisation",
                     "block_regularisation", "symmetry_tolerance", "tissue_solver", "newton_iterations",
-                    "newton_displacement_tolerance", "newton_force_tolerance", "newton_max_subdivisions", "needle_tangent"});
+                    "newton_displacement_tolerance", "newton_force_tolerance", "newton_max_subdivisions", "needle_tangent",
+                    "tissue_tangent"});
     engine::NewtonSettings& n = d.newton;
     if (o.has("newton_iterations")) n.maxIterations = integer(o["newton_iterations"], o.path("newton_iterations"), 1);
     n.displacementTolerance =
@@ -357,6 +358,12 @@ class SceneParser {
       if (t == "material") d.needleTangent = engine::BeamTangent::material;
       else if (t == "full") d.needleTangent = engine::BeamTangent::full;
       else fail(o.path("needle_tangent"), "must be \"material\" or \"full\", got " + describe(t));
+    }
+    if (o.has("tissue_tangent")) {
+      const json& t = o["tissue_tangent"];
+      if (t == "material") d.tissueTangent = engine::TissueTangent::material;
+      else if (t == "full") d.tissueTangent = engine::TissueTangent::full;
+      else fail(o.path("tissue_tangent"), "must be \"material\" or \"full\", got " + describe(t));
     }
     if (o.has("tissue_solver")) {
       const json& m = o["tissue_solver"];

@@ -49,6 +49,8 @@ struct ModelParameters {
   double newtonTolerance = 1e-6;
   // solver.needle_tangent: material | full (SceneDescription::needleTangent).
   BeamTangent needleTangent = BeamTangent::material;
+  // solver.tissue_tangent: material | full (SceneDescription::tissueTangent; the exact tissue solver's).
+  TissueTangent tissueTangent = TissueTangent::material;
   bool smoothContactNormal = false;  // contact.normal: facet (false) | smooth, InsertionParameters::smoothNormal
   double muN = 0.1;          // mu_n
   double dN = 0.007;         // d_n [m] (the paper prints 0.007 mm: a unit slip, see its 5–40 mm sweep)

@@ -21,6 +21,12 @@
 
 namespace needlesteer::engine {
 
+// The tissue's tangent. material: R K0 Rᵀ (eq. 11, the paper's stiffness warping). full: the derivative of
+// the co-rotational force itself, R K0 Rᵀ plus the terms of the rotation's change (the polar factor's
+// derivative, δR = R [ω]×, (tr S I − S) ω = 2 axial(skew(Rᵀ δF))): the consistent tangent that Newton
+// steps need on a foam that rotates under load (docs/mechanics.md). Symmetric; not always positive definite.
+enum class TissueTangent { material, full };
+
 class CorotationalTetraForceField {
  public:
   using Positions = Eigen::Ref<const Eigen::Matrix3Xd>;
@@ -63,8 +69,14 @@ class CorotationalTetraForceField {
   // diagonal included, values zero), created once, then refilled by assembleInto() every step.
   Eigen::SparseMatrix<double> stiffnessPattern() const { return pattern_; }
   // Overwrites the values of `k` (which must have the pattern of stiffnessPattern()) with
-  // scale * sum_e G R K0 R^T G^T. Fails without touching `k` if its size or pattern differ.
-  Status assembleInto(Eigen::SparseMatrix<double>& k, double scale = 1.0) const;
+  // scale * sum_e G R K0 R^T G^T (TissueTangent::material) or of the elements' full tangents, at the
+  // rotations and stretches of the last updateRotations(). Fails without touching `k` if its size or
+  // pattern differ.
+  Status assembleInto(Eigen::SparseMatrix<double>& k, double scale = 1.0,
+                      TissueTangent tangent = TissueTangent::material) const;
+  // Element e's full tangent −∂f_e/∂x_e (12 × 12, node-major), at its last rotation and stretch. An element
+  // whose rotation derivative is singular (tr S I − S, an inverted or flattened element) gets R K0 Rᵀ.
+  Mat12 fullTangent(int e) const;
 
   // Co-rotated linear stress of element e in the world frame: R D(sym(R^T F) - I) R^T [Pa].
   Mat3 stress(int e, const Positions& x) const;

@@ -80,6 +80,9 @@ struct SceneDescription {
   // The needle's tangent in the free motion (NeedleSystem::setTangent): material, the paper's R K Rᵀ, or
   // full (with the geometric stiffness), which Newton needs on a needle bent far by large loads.
   BeamTangent needleTangent = BeamTangent::material;
+  // The tissue's tangent in the exact solver's factorisation (TissueSystem::setTangent): material R K0 Rᵀ,
+  // or full (with the rotations' derivative), for Newton steps on a foam that rotates far under load.
+  TissueTangent tissueTangent = TissueTangent::material;
   // exact is the reference and the default. warped is ~8x faster per step; on the paper's scene the
   // needle stays within 0.025 mm of exact but tissue points lag by up to 0.12 mm under 10 mm of
   // deformation (tests/engine/scene_modes_slowtest.cpp), over the 0.05 mm budget for a default.

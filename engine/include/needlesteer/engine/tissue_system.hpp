@@ -45,6 +45,12 @@ class TissueSystem {
   void setRegularisation(const std::vector<int>& nodes, double kv);
   void setMode(TissueSolverMode mode);
   TissueSolverMode mode() const { return mode_; }
+  // The tangent of the exact mode's factorisation (the fast modes warp the rest stiffness, whatever this
+  // is). With full, a tangent that is not positive definite (a foam near an instability, or far from its
+  // equilibrium) is factorised as R K0 Rᵀ instead for that step; tangentFallbacks() counts them.
+  void setTangent(TissueTangent tangent) { tangent_ = tangent; }
+  TissueTangent tangent() const { return tangent_; }
+  long tangentFallbacks() const { return tangentFallbacks_; }
   // Runs the next step with the exact solver whatever the mode (the fallback after a failed fast step);
   // the rest factorisation and the cached columns of the fast modes are kept.
   void useExactForNextStep() { exactOnce_ = true; }
@@ -83,7 +89,7 @@ class TissueSystem {
   TissueSystem(CorotationalTetraForceField field, std::vector<char> fixed);
   // A = M_v + R K Rᵀ with the Dirichlet rows and columns set to the identity, into a matrix of the
   // stiffness pattern.
-  Status assembleSystem(Eigen::SparseMatrix<double>& a) const;
+  Status assembleSystem(Eigen::SparseMatrix<double>& a, TissueTangent tangent = TissueTangent::material) const;
   Status assembleAndFactorise(SparseCholesky& chol);
   void updateNodalRotations();
   void ensureRestColumns(const std::vector<int>& nodes);
@@ -108,6 +114,8 @@ class TissueSystem {
   TissueSolverMode activeMode_ = TissueSolverMode::exact;  // the mode of the current step
   bool exactOnce_ = false;
   bool restFactorised_ = false;
+  TissueTangent tangent_ = TissueTangent::material;
+  long tangentFallbacks_ = 0;
 
   // Exact mode: Y = L⁻¹ P H_vᵀ of the last compliance().
   Eigen::MatrixXd half_;
