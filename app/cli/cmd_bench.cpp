@@ -40,6 +40,31 @@ void printTable(const engine::ForwardBenchmarkResult& r) {
   row("CM", r.correctiveMotion);
   std::printf("  %-8s %9.3f %9.3f %9.3f  (%.0f steps/s)\n", "total", r.total.min, r.total.median, r.total.max,
               1000.0 / r.total.median);
+  if (r.newtonIterations > 1)
+    std::printf("  Newton steps (at most %d iterations, the needle's full tangent, and the tissue's with the exact "
+                "solver): iterations per step median %.0f, max %.0f; "
+                "the phases above are summed over a step's iterations\n",
+                r.newtonIterations, r.iterations.median, r.iterations.max);
+}
+
+nlohmann::json toJson(const engine::ForwardBenchmarkResult& r) {
+  return {{"phase_ms",
+           {{"fm", toJson(r.freeMotion)},
+            {"cd", toJson(r.constraintDefinition)},
+            {"cc", toJson(r.compliance)},
+            {"sc", toJson(r.constraintSolve)},
+            {"cm", toJson(r.correctiveMotion)},
+            {"total", toJson(r.total)}}},
+          {"steps_per_second", 1000.0 / r.total.median},
+          {"newton_iterations", r.newtonIterations},
+          {"iterations_per_step", toJson(r.iterations)},
+          {"tetrahedra", r.tetrahedra},
+          {"beams", r.beams},
+          {"constraint_rows", r.constraintRows},
+          {"coupling_points", r.couplingPoints},
+          {"markers", r.markers},
+          {"insertion_depth_mm", r.insertionDepth * 1e3},
+          {"steps", r.steps}};
 }
 
 // bench --scenario / --case: the closed loop on one scenario (or a case's), once per Jacobian space, side by side.
@@ -135,6 +160,10 @@ Command benchCommand() {
                {"case", true, false,
                 "instead: the same closed-loop benchmark on a planned case's own model (needlesteer-cli plan)", "CASE"},
                {"commands", true, false, "with --scenario or --case: commands per run (default 150)", "N"},
+               {"newton", true, false,
+                "also time converged steps (Newton, at most N iterations, full tangents) after the one-step ones, "
+                "with their iterations per step and what the convergence costs",
+                "N"},
                {"json", false, false, "print one JSON object"}};
   c.run = [](const ParsedArgs& args) {
     if (args.has("scenario") && args.has("case")) {
@@ -142,8 +171,9 @@ Command benchCommand() {
       return kExitUsage;
     }
     if (args.has("scenario") || args.has("case")) {
-      if (args.has("mode") || args.has("steps")) {
-        std::cerr << "needlesteer-cli bench: --scenario and --case do not take --mode or --steps (use --commands)\n";
+      if (args.has("mode") || args.has("steps") || args.has("newton")) {
+        std::cerr << "needlesteer-cli bench: --scenario and --case do not take --mode, --steps or --newton (use "
+                     "--commands, and solver.newton_iterations in the scenario)\n";
         return kExitUsage;
       }
       return runScenarioBench(args);
@@ -167,6 +197,20 @@ Command benchCommand() {
       std::cerr << "needlesteer-cli bench: --steps must be a positive integer\n";
       return kExitUsage;
     }
+    int newton = 1;
+    if (auto n = args.value("newton")) {
+      try {
+        std::size_t used = 0;
+        newton = std::stoi(*n, &used);
+        if (used != n->size()) newton = 0;
+      } catch (const std::exception&) {
+        newton = 0;
+      }
+      if (newton < 2) {
+        std::cerr << "needlesteer-cli bench: --newton must be an integer >= 2, got '" << *n << "'\n";
+        return kExitUsage;
+      }
+    }
     std::vector<engine::TissueSolverMode> modes;
     if (mode == "exact" || mode == "both") modes.push_back(engine::TissueSolverMode::exact);
     if (mode == "warped" || mode == "both") modes.push_back(engine::TissueSolverMode::warped);
@@ -189,24 +233,26 @@ Command benchCommand() {
         std::cerr << "needlesteer-cli bench: " << r.error() << '\n';
         return kExitFailure;
       }
+      if (args.has("json")) out[name] = toJson(*r);
+      else printTable(*r);
+      if (newton < 2) continue;
+      // The same steps converged, right after in the same process: the cost of convergence as a ratio.
+      engine::ForwardBenchmarkNewton converged;
+      converged.newton.maxIterations = newton;
+      shown = -1;
+      auto c = engine::runForwardBenchmark(m, steps, progress, converged);
+      std::fprintf(stderr, "\n");
+      if (!c) {
+        std::cerr << "needlesteer-cli bench: converged steps: " << c.error() << '\n';
+        return kExitFailure;
+      }
+      const double cost = c->total.median / r->total.median;
       if (args.has("json")) {
-        out[name] = {{"phase_ms",
-                      {{"fm", toJson(r->freeMotion)},
-                       {"cd", toJson(r->constraintDefinition)},
-                       {"cc", toJson(r->compliance)},
-                       {"sc", toJson(r->constraintSolve)},
-                       {"cm", toJson(r->correctiveMotion)},
-                       {"total", toJson(r->total)}}},
-                     {"steps_per_second", 1000.0 / r->total.median},
-                     {"tetrahedra", r->tetrahedra},
-                     {"beams", r->beams},
-                     {"constraint_rows", r->constraintRows},
-                     {"coupling_points", r->couplingPoints},
-                     {"markers", r->markers},
-                     {"insertion_depth_mm", r->insertionDepth * 1e3},
-                     {"steps", r->steps}};
+        out[std::string(name) + "_newton"] = toJson(*c);
+        out[std::string(name) + "_newton"]["cost_per_step"] = cost;
       } else {
-        printTable(*r);
+        printTable(*c);
+        std::printf("  convergence costs %.2f times the one-step scheme's median step\n", cost);
       }
     }
     if (args.has("json")) std::cout << out.dump(2) << '\n';

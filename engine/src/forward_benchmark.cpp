@@ -40,11 +40,17 @@ Result<Scene> makeInsertedPaperScene(TissueSolverMode mode, const std::function<
 }
 
 Result<ForwardBenchmarkResult> runForwardBenchmark(TissueSolverMode mode, int steps,
-                                                   const std::function<bool(double)>& progress) {
+                                                   const std::function<bool(double)>& progress,
+                                                   const ForwardBenchmarkNewton& converged) {
   if (steps < 1) return makeError("bench: steps must be >= 1");
+  if (Status st = converged.newton.validate(); !st) return makeError("bench: " + st.error());
   auto scene = makeInsertedPaperScene(mode, progress);
   if (!scene) return makeError(scene.error());
-  std::vector<double> fm, cd, cc, sc, cm, total;
+  if (converged.newton.maxIterations > 1) {
+    scene->setNewtonSettings(converged.newton);
+    scene->setTangents(converged.needleTangent, converged.tissueTangent);
+  }
+  std::vector<double> fm, cd, cc, sc, cm, total, iterations;
   ForwardBenchmarkResult out;
   Pose pose = scene->robotPose();
   for (int i = 0; i < steps; ++i) {
@@ -58,10 +64,13 @@ Result<ForwardBenchmarkResult> runForwardBenchmark(TissueSolverMode mode, int st
     sc.push_back(r->times.constraintSolve);
     cm.push_back(r->times.correctiveMotion);
     total.push_back(r->times.total());
+    iterations.push_back(r->iterations);
     out.constraintRows = r->constraintRows;
     out.couplingPoints = r->couplingPoints;
   }
   out.mode = mode;
+  out.newtonIterations = converged.newton.maxIterations;
+  out.iterations = statistics(iterations);
   out.tetrahedra = scene->tissue().field().elementCount();
   out.beams = scene->needle().beamCount();
   out.markers = static_cast<int>(scene->observations().modelPoints().size());

@@ -209,6 +209,13 @@ set_tests_properties(cli.sweep.exit1.bad_file PROPERTIES LABELS unit PASS_REGULA
 add_test(NAME cli.bench.scenario COMMAND ${_cli} bench --scenario paper --commands 40 --json)
 set_tests_properties(cli.bench.scenario PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "\"commands_per_second\": [0-9.e+]+,.*\"constraint_space_speedup\": [0-9.e+]+,.*\"motion_space_commands_per_second\": [0-9.e+]+,.*\"phase_ms\": {[^}]*\"cc\"[^}]*\"cd\"[^}]*\"fm\"[^}]*\"sc\"[^}]*\"total\"")
+# Converged steps (issue 17): their iterations per step and the cost against the one-step scheme, in one run.
+add_test(NAME cli.bench.newton COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=bench;--mode;warped;--steps;5;--newton;30;--json"
+  "-DCHECKS=warped.iterations_per_step.max<=1|warped_newton.newton_iterations=30|warped_newton.iterations_per_step.median>=2|warped_newton.iterations_per_step.max<=30|warped_newton.cost_per_step>=1"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json_bounds.cmake)
+set_tests_properties(cli.bench.newton PROPERTIES LABELS unit ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+needlesteer_cli_exit_test(cli.bench.exit2.newton_one 2 "bench;--newton;1")
+set_tests_properties(cli.bench.exit2.newton_one PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--newton must be an integer >= 2, got '1'")
 needlesteer_cli_exit_test(cli.bench.exit2.commands_without_scenario 2 "bench;--commands;10")
 set_tests_properties(cli.bench.exit2.commands_without_scenario PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--scenario")
 # The headless demo (scripts/demo.sh without a display): the closed loop on the paper scenario reaches its end.

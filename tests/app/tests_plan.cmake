@@ -56,7 +56,7 @@ foreach(_case "plan.exit2.no_out|plan;x.nrrd|--out CASE is required"
               "plan.exit2.bad_index|plan;x.nrrd;--out;${_plan_dir}/bad.nscase;--supports;indices:0,-5|'-5' is not a node index"
               "insert.exit2.case_and_scenario|insert;--case;${_plan_case};--scenario;paper|--case and --scenario exclude each other"
               "bench.exit2.case_and_scenario|bench;--case;${_plan_case};--scenario;paper|--case and --scenario exclude each other"
-              "bench.exit2.case_and_steps|bench;--case;${_plan_case};--steps;10|do not take --mode or --steps"
+              "bench.exit2.case_and_steps|bench;--case;${_plan_case};--steps;10|do not take --mode, --steps or --newton"
               "insert.exit2.plant_case_alone|insert;--plant-case;${_plan_case}|--plant-case needs --case")
   string(REPLACE "|" ";" _parts "${_case}")
   list(GET _parts 0 _name)

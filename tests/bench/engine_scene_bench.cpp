@@ -6,12 +6,21 @@
 
 namespace ne = needlesteer::engine;
 
-static void forwardStep(benchmark::State& state, ne::TissueSolverMode mode) {
+// newtonIterations > 1: converged steps (issue 17), with the full tangents; the counter `iterations` is
+// their mean number of iterations per step.
+static void forwardStep(benchmark::State& state, ne::TissueSolverMode mode, int newtonIterations = 1) {
   auto scene = ne::makeInsertedPaperScene(mode);
   if (!scene) {
     state.SkipWithError(scene.error().c_str());
     return;
   }
+  if (newtonIterations > 1) {
+    ne::NewtonSettings n;
+    n.maxIterations = newtonIterations;
+    scene->setNewtonSettings(n);
+    scene->setTangents(ne::BeamTangent::full, ne::TissueTangent::full);
+  }
+  double iterations = 0;
   ne::Pose pose = scene->robotPose();
   ne::PhaseTimes sum;
   for (auto _ : state) {
@@ -27,6 +36,7 @@ static void forwardStep(benchmark::State& state, ne::TissueSolverMode mode) {
     sum.compliance += r->times.compliance;
     sum.constraintSolve += r->times.constraintSolve;
     sum.correctiveMotion += r->times.correctiveMotion;
+    iterations += r->iterations;
   }
   const double n = double(state.iterations());
   state.counters["FM_ms"] = sum.freeMotion / n;
@@ -34,6 +44,9 @@ static void forwardStep(benchmark::State& state, ne::TissueSolverMode mode) {
   state.counters["CC_ms"] = sum.compliance / n;
   state.counters["SC_ms"] = sum.constraintSolve / n;
   state.counters["CM_ms"] = sum.correctiveMotion / n;
+  state.counters["iterations"] = iterations / n;
 }
 BENCHMARK_CAPTURE(forwardStep, exact, ne::TissueSolverMode::exact)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(forwardStep, warped, ne::TissueSolverMode::warped)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(forwardStep, exact_newton, ne::TissueSolverMode::exact, 30)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(forwardStep, warped_newton, ne::TissueSolverMode::warped, 30)->Unit(benchmark::kMillisecond)->MinTime(2.0);

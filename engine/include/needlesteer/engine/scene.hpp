@@ -150,6 +150,11 @@ class Scene {
   Result<StepReport> step();
   const NewtonSettings& newtonSettings() const { return newton_; }
   void setNewtonSettings(const NewtonSettings& s) { newton_ = s; }
+  // SceneDescription::needleTangent and tissueTangent, from the next step on.
+  void setTangents(BeamTangent needle, TissueTangent tissue) {
+    needle_->setTangent(needle);
+    tissue_->setTangent(tissue);
+  }
 
   // The phases (§III-D), in order.
   Status freeMotion();                 // 1. x_free = A⁻¹ b (eq. 16, 17)
