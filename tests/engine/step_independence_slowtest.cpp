@@ -103,3 +103,74 @@ TEST(StepIndependence, StraightNeedleAxialForceIsTheFrictionLaw) {
 }
 
 }  // namespace
+
+namespace {
+
+struct TipContact {
+  double normal = 0, tangential = 0;  // the tip contact's λ: normal, and the norm of the two friction rows [N]
+  double slide = 0;                   // the tip's motion along the face, y [m] (with the face's own, when it sticks)
+  bool punctured = false;
+};
+
+// The needle tilted by `tilt` in the x–y plane, its tip 0.5 mm from the entry face x = 0, pushed `stroke`
+// along its own axis in `steps` Newton steps; p_f high enough that it never punctures.
+TipContact pressTilted(double tilt, double muS, int steps, double stroke) {
+  auto d = ne::paperSceneDescription();
+  d.markers.clear();
+  d.insertion.surfaceFriction = muS;
+  d.insertion.punctureForce = 10.0;
+  d.newton.maxIterations = 60;
+  const ne::Vec3 axis(std::cos(tilt), std::sin(tilt), 0.0);
+  const ne::Vec3 tip(-0.5e-3, 0.030, 0.005);
+  d.needleBase.position = tip - d.needle.length * axis;
+  d.needleBase.orientation = ne::Quat::FromTwoVectors(ne::Vec3::UnitX(), axis);
+  auto s = ne::Scene::create(d);
+  EXPECT_TRUE(s.ok()) << s.error();
+  TipContact out;
+  if (!s.ok()) return out;
+  ne::Pose p = s->robotPose();
+  const ne::Vec3 start = p.position;
+  for (int i = 1; i <= steps; ++i) {
+    p.position = start + stroke * i / steps * axis;
+    s->setRobotPose(p);
+    auto r = s->step();
+    EXPECT_TRUE(r.ok()) << "step " << i << ": " << r.error();
+    if (!r.ok()) return out;
+  }
+  for (const auto& b : s->rows().blocks()) {
+    if (b.law != ne::ConstraintLaw::UnilateralFriction) continue;
+    out.normal = s->lambda()(b.firstRow);
+    out.tangential = s->lambda().segment<2>(b.firstRow + 1).norm();
+  }
+  out.slide = s->needle().tipPosition().y() - tip.y();
+  out.punctured = s->insertion().punctured();
+  return out;
+}
+
+}  // namespace
+
+// The tip's surface friction μ_s before the puncture (Coulomb on the cone ‖λ_t‖ ≤ μ_s λ_n): a needle tilted
+// by 30° slides on the face with ‖λ_t‖ = μ_s λ_n at μ_s 0.1 and 0.2, and sticks inside the cone at 0.8 (the
+// face dimples under the tip, so the angle it meets is about 19°, |t|/n = 0.35: μ_s = 0.3 is at the edge and
+// left out). The same push in 20, 40 and 80 steps gives the same contact force and the same tip motion.
+TEST(StepIndependence, TiltedTipSlidesOnTheFaceAtTheCoulombBound) {
+  constexpr double kTilt = 30.0 * 3.14159265358979323846 / 180.0;
+  for (const double muS : {0.1, 0.2, 0.8}) {
+    const TipContact a = pressTilted(kTilt, muS, 20, 4e-3), b = pressTilted(kTilt, muS, 40, 4e-3),
+                     c = pressTilted(kTilt, muS, 80, 4e-3);
+    std::printf("mu_s %.1f: normal %.5f %.5f %.5f N, |t|/n %.5f %.5f %.5f, slide %.4f %.4f %.4f mm\n", muS, a.normal,
+                b.normal, c.normal, a.tangential / a.normal, b.tangential / b.normal, c.tangential / c.normal,
+                a.slide * 1e3, b.slide * 1e3, c.slide * 1e3);
+    for (const TipContact* o : {&a, &b, &c}) {
+      ASSERT_FALSE(o->punctured);
+      ASSERT_GT(o->normal, 1e-3) << "the tip presses the face";
+      if (muS < 0.3) EXPECT_NEAR(o->tangential / o->normal, muS, 0.01 * muS) << "mu_s " << muS << " slides";
+      else EXPECT_LT(o->tangential / o->normal, 0.6 * muS) << "mu_s " << muS << " sticks";
+      EXPECT_GT(o->slide, 0.1e-3) << "the tip moves along +y";
+    }
+    for (const TipContact* o : {&a, &b}) {
+      EXPECT_NEAR(o->normal, c.normal, 0.02 * c.normal) << "mu_s " << muS;
+      EXPECT_NEAR(o->slide, c.slide, 0.02 * c.slide) << "mu_s " << muS;
+    }
+  }
+}
