@@ -174,3 +174,69 @@ TEST(StepIndependence, TiltedTipSlidesOnTheFaceAtTheCoulombBound) {
     }
   }
 }
+
+// Not only the paper's box: a thicker, stiffer foam (80 × 40 × 16 mm, E = 3 kPa, fixed on its bottom face),
+// an 18 G needle 150 mm long entering off-centre and tilted 10° down, μ_n = 0.5, pushed 30 mm along its axis.
+// Measured: the probe node moved 0.962 / 0.969 / 0.975 mm, the base 0.08001 N each time (4 points × p_f).
+TEST(StepIndependence, AnotherFoamAndNeedleDoNotDependOnTheStepEither) {
+  ne::SceneDescription d;
+  d.mesh = ne::makeBoxTetMesh(ne::Vec3(0.080, 0.040, 0.016), {16, 8, 4});
+  d.materials.assign(1, ne::ElasticMaterial{3000.0, 0.4});
+  for (int n = 0; n < d.mesh.nodeCount(); ++n)
+    if (d.mesh.nodes[size_t(n)].z() < 1e-9) d.fixedNodes.push_back(n);
+  d.needle.length = 0.150;
+  d.needle.outerDiameter = 1.27e-3;
+  d.needle.innerDiameter = 0.84e-3;
+  d.insertion.axialResistance = 0.5;
+  d.insertion.axialLaw = ne::InsertionParameters::AxialLaw::coulomb;
+  d.newton.maxIterations = 60;
+  d.tissueTangent = ne::TissueTangent::full;
+  d.needleTangent = ne::BeamTangent::full;
+  const double tilt = 10.0 * 3.14159265358979323846 / 180.0;
+  const ne::Vec3 axis(std::cos(tilt), 0.0, -std::sin(tilt));
+  const ne::Vec3 entry(0.0, 0.015, 0.012);
+  d.needleBase.position = entry - (d.needle.length + 0.5e-3) * axis;
+  d.needleBase.orientation = ne::Quat::FromTwoVectors(ne::Vec3::UnitX(), axis);
+  // The rest node nearest a point 2 mm beside the shaft, 12 mm in.
+  const ne::Vec3 probe = entry + 0.012 * axis + ne::Vec3(0.0, 0.002, 0.0);
+  int node = 0;
+  for (int n = 1; n < d.mesh.nodeCount(); ++n)
+    if ((d.mesh.nodes[size_t(n)] - probe).norm() < (d.mesh.nodes[size_t(node)] - probe).norm()) node = n;
+  struct Result {
+    double tissue = 0, baseForce = 0;
+    int iterations = 0, points = 0;
+  };
+  auto run = [&](int steps) {
+    Result o;
+    auto s = ne::Scene::create(d);
+    EXPECT_TRUE(s.ok()) << s.error();
+    if (!s.ok()) return o;
+    ne::Pose p = s->robotPose();
+    const ne::Vec3 start = p.position;
+    for (int i = 1; i <= steps; ++i) {
+      p.position = start + 0.030 * i / steps * axis;
+      s->setRobotPose(p);
+      auto r = s->step();
+      EXPECT_TRUE(r.ok()) << steps << " steps, step " << i << ": " << r.error();
+      if (!r.ok()) return o;
+      o.iterations += r->iterations;
+    }
+    EXPECT_TRUE(s->insertion().punctured());
+    o.tissue = (s->tissue().positions().col(node) - d.mesh.nodes[size_t(node)]).norm();
+    o.baseForce = s->lambda().segment<3>(s->baseRow()).dot(axis);
+    o.points = static_cast<int>(s->insertion().couplingPoints().size());
+    return o;
+  };
+  const Result a = run(60), b = run(120), c = run(240);
+  std::printf("another foam: tissue %.4f %.4f %.4f mm, base axial %.5f %.5f %.5f N, points %d %d %d, iterations %d %d %d\n",
+              a.tissue * 1e3, b.tissue * 1e3, c.tissue * 1e3, a.baseForce, b.baseForce, c.baseForce, a.points, b.points,
+              c.points, a.iterations, b.iterations, c.iterations);
+  ASSERT_GT(c.tissue, 0.2e-3) << "the shaft drags the foam";
+  ASSERT_GT(c.points, 1);
+  // Every point slides (the foam is dragged): each holds f d_n = μ_n / (1 − μ_n) p_f = p_f at μ_n = 0.5.
+  EXPECT_NEAR(c.baseForce, c.points * d.insertion.punctureForce, 0.02 * c.points * d.insertion.punctureForce);
+  for (const Result* o : {&a, &b}) {
+    EXPECT_NEAR(o->tissue, c.tissue, 0.02 * c.tissue);
+    EXPECT_NEAR(o->baseForce, c.baseForce, 0.02 * std::abs(c.baseForce));
+  }
+}
