@@ -47,6 +47,13 @@ foreach(_case "1|0.1131945|0.1132622|-0.0363874|-0.0360254" "2|0.1006268|0.10081
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json_bounds.cmake)
   set_tests_properties(cli.solve.elastica_alpha${_alpha} PROPERTIES LABELS unit)
 endforeach()
+# Another needle, pose and direction: 18 G, 200 mm, base at (10, 20, 30) mm along (1, 1, 0), α = 5 (the tip's
+# offsets along the axis and below the base within 0.5 % of u/L and w/L, in x, y and z).
+add_test(NAME cli.solve.elastica_18g_alpha5 COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+  "-DARGS=solve;${_scenes}/elastica_18g_alpha5.json;--json"
+  "-DCHECKS=newton.converged=ON|points.needle_tip.position_m.0>=0.0963281|points.needle_tip.position_m.0<=0.0968763|points.needle_tip.position_m.1>=0.1063281|points.needle_tip.position_m.1<=0.1068763|points.needle_tip.position_m.2>=-0.1134718|points.needle_tip.position_m.2<=-0.1120442"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json_bounds.cmake)
+set_tests_properties(cli.solve.elastica_18g_alpha5 PROPERTIES LABELS unit)
 # One linearised step (the paper's scheme, the default) cannot take that load: rolled back, saying what would.
 needlesteer_cli_exit_test(cli.solve.elastica_one_step 1 "solve;${_scenes}/elastica_alpha1_one_step.json")
 set_tests_properties(cli.solve.elastica_one_step PROPERTIES PASS_REGULAR_EXPRESSION
