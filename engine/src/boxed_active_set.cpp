@@ -1,5 +1,6 @@
 #include "needlesteer/engine/boxed_active_set.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace needlesteer::engine::detail {
@@ -49,7 +50,8 @@ bool BoxedActiveSet::solve(const Eigen::VectorXd& d, Eigen::VectorXd& lambda) {
     slide_[k] = b == 0.0 ? 1 : (std::isfinite(b) && std::abs(l) >= b * (1 - 1e-12) ? (l > 0 ? 1 : -1) : 0);
   }
   if (!warm) lambda.setZero(n);
-  const double slipTolerance = 1e-12 * (d.size() > 0 ? d.cwiseAbs().maxCoeff() : 0.0) + 1e-300;
+  const double slipTolerance =
+      std::max(hysteresisSlip_, 1e-12 * (d.size() > 0 ? d.cwiseAbs().maxCoeff() : 0.0) + 1e-300);
   const int limit = 4 * static_cast<int>(rows_.size()) + 8;
   for (iterations_ = 1; iterations_ <= limit; ++iterations_) {
     if (!solveFree(d, lambda)) return false;
@@ -58,7 +60,7 @@ bool BoxedActiveSet::solve(const Eigen::VectorXd& d, Eigen::VectorXd& lambda) {
       const Eigen::Index i = rows_[k].row;
       const double b = rows_[k].bound;
       if (slide_[k] == 0) {
-        if (std::abs(lambda(i)) > b * (1 + 1e-12)) {  // sticking would take more than the bound: slide
+        if (std::abs(lambda(i)) > std::max(b * (1 + 1e-12), b + hysteresisForce_)) {  // more than the bound: slide
           slide_[k] = lambda(i) > 0 ? 1 : -1;
           changed = true;
         }

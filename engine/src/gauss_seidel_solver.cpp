@@ -511,6 +511,13 @@ Result<SolveReport> GaussSeidelSolver::solve(const Eigen::VectorXd& deltaFree, E
     if (!solveBoxed(deltaFree, lambda)) {
       lambda.setZero(n);
       direct_ = false;  // for this W: the sweeps
+    } else if (hysteresisForce_ > 0 || hysteresisSlip_ > 0) {
+      delta_ = deltaFree;
+      delta_.noalias() += W_ * lambda;
+      SolveReport exact;
+      exact.iterations = 1;
+      exact.converged = true;
+      return exact;
     }
   } else if (direct_) {
     rhs_ = -deltaFree;  // −P δ_free

@@ -67,7 +67,7 @@ Result<Scene> Scene::create(SceneDescription d) {
   s.needle_->setRegularisation(d.needleRegularisation);
   s.needle_->setTangent(d.needleTangent);
   s.tissue_->setTangent(d.tissueTangent);
-  s.newton_ = d.newton;
+  s.setNewtonSettings(d.newton);
   s.insertion_ = std::make_unique<NeedleInsertion>(d.mesh.tets, d.mesh.surfaceTriangles(), d.insertion,
                                                  d.mesh.restPositions());
   s.observations_ = std::make_unique<ObservationConstraints>(std::move(d.markers));
@@ -216,6 +216,12 @@ double Scene::outOfBalance() const {
   constexpr int kNode = CorotationalBeamModel::dofsPerNode;
   for (Eigen::Index n = 0; n < rn.size() / kNode; ++n) r = std::max(r, rn.segment<3>(kNode * n).cwiseAbs().maxCoeff());
   return r;
+}
+
+void Scene::setNewtonSettings(const NewtonSettings& s) {
+  newton_ = s;
+  if (newton_.maxIterations > 1) solver_.setFrictionHysteresis(newton_.forceTolerance, newton_.displacementTolerance);
+  else solver_.setFrictionHysteresis(0.0, 0.0);
 }
 
 Result<StepReport> Scene::step() {

@@ -334,6 +334,45 @@ TEST(ConstraintSolver, ShaftFrictionDecoupled) {
     }
 }
 
+// Newton steps' hysteresis (GaussSeidelSolver::setFrictionHysteresis): on the decoupled point above (sticking
+// force −0.25 N, w_a = 4 mm/N, free slip 1 mm), the warm start's stick or slide state is kept unless it is
+// wrong by more than the hysteresis: a sticking force over the bound by more than 0.01 N, a slip against the
+// sliding force of more than the slip tolerance. Each case's force and slip are the law's closed form.
+TEST(ConstraintSolver, ShaftFrictionHysteresisKeepsAStateWithinItsTolerances) {
+  const Eigen::Vector3d w(4e-3, 2e-3, 3e-3);
+  const Eigen::Matrix3d W = w.asDiagonal();
+  const Eigen::Vector3d deltaFree(1e-3, -2e-3, 5e-4);
+  struct Case {
+    double bound, slipTolerance, start, force;  // start: the warm start's axial force
+  };
+  for (const Case& c : {
+           Case{0.249, 1e-6, -0.2, -0.25},     // sticks, 0.001 N over its bound: kept
+           Case{0.249, 1e-6, -0.249, -0.249},  // slides at it, slip +4 µm with the force: kept
+           Case{0.2, 1e-6, -0.1, -0.2},        // 0.05 N over: slides
+           Case{0.251, 1e-5, -0.251, -0.251},  // slides, slip 4 µm against the force, under 10 µm: kept
+           Case{0.251, 1e-6, -0.251, -0.25},   // the same over 1 µm: sticks
+       }) {
+    auto solver = tightSolver(1e-14, true);
+    solver.setFrictionHysteresis(0.01, c.slipTolerance);
+    ASSERT_TRUE(solver.prepare(W, {{ConstraintLaw::ShaftFriction, 0, 3, c.bound}}).ok());
+    Eigen::VectorXd lambda(3);
+    lambda << c.start, 0.0, 0.0;
+    const auto report = solver.solve(deltaFree, lambda);
+    ASSERT_TRUE(report.ok()) << report.error();
+    EXPECT_TRUE(report->converged);
+    EXPECT_NEAR(lambda(0), c.force, 1e-12) << "bound " << c.bound << " start " << c.start;
+    EXPECT_NEAR(solver.violation()(0), 1e-3 + 4e-3 * c.force, 1e-14);  // δ_a = δ_free + w_a λ_a
+    EXPECT_NEAR(lambda(1), 1.0, 1e-12);
+  }
+  // Without it, the exact law whatever the start.
+  auto exact = tightSolver(1e-14, true);
+  ASSERT_TRUE(exact.prepare(W, {{ConstraintLaw::ShaftFriction, 0, 3, 0.249}}).ok());
+  Eigen::VectorXd lambda(3);
+  lambda << -0.2, 0.0, 0.0;
+  ASSERT_TRUE(exact.solve(deltaFree, lambda).ok());
+  EXPECT_NEAR(lambda(0), -0.249, 1e-12);
+}
+
 // The law is a fixed point whatever the start: from the sticking forces, a bound under them slides.
 TEST(ConstraintSolver, ShaftFrictionIgnoresTheWarmStart) {
   const Eigen::Vector3d w(4e-3, 2e-3, 3e-3);

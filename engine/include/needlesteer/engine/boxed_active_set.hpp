@@ -23,6 +23,14 @@ struct BoxedRow {
 class BoxedActiveSet {
  public:
   void prepare(const Eigen::MatrixXd& S, std::vector<BoxedRow> rows);
+  // A guess is changed only when it is wrong by more than this: a sticking force over its bound by more
+  // than `force` [N], a slip against its sliding force of more than `slip` [m]. 0, 0 (the default): the
+  // exact law. Newton steps set their tolerances, so that a point at the edge of the cone (no slip, the
+  // force at its bound) keeps its state from one iteration to the next instead of alternating.
+  void setHysteresis(double force, double slip) {
+    hysteresisForce_ = force;
+    hysteresisSlip_ = slip;
+  }
   // λ is in/out: a warm start of the right size chooses the first guess (else all stick). False when
   // the iterations did not settle or S restricted to the free rows is not clearly positive definite;
   // λ is then unspecified.
@@ -39,6 +47,7 @@ class BoxedActiveSet {
   Eigen::MatrixXd sub_;
   Eigen::VectorXd rhs_, fixedForce_;
   int iterations_ = 0;
+  double hysteresisForce_ = 0.0, hysteresisSlip_ = 0.0;
 };
 
 }  // namespace needlesteer::engine::detail

@@ -149,7 +149,10 @@ class Scene {
   // are kept for the next one.
   Result<StepReport> step();
   const NewtonSettings& newtonSettings() const { return newton_; }
-  void setNewtonSettings(const NewtonSettings& s) { newton_ = s; }
+  // Newton steps solve the shaft's friction with a hysteresis of their tolerances (a point at the edge of
+  // the cone keeps its stick or slip state unless it is wrong by more than them; GaussSeidelSolver::
+  // setFrictionHysteresis); the one-step scheme solves the exact law.
+  void setNewtonSettings(const NewtonSettings& s);
   // SceneDescription::needleTangent and tissueTangent, from the next step on.
   void setTangents(BeamTangent needle, TissueTangent tissue) {
     needle_->setTangent(needle);
