@@ -1,18 +1,25 @@
 # Command-line behaviour of needlesteer-cli, run as a user would.
 set(_cli $<TARGET_FILE:needlesteer-cli>)
+# Tests run the CLI through tests/app/run_cli.cmake: a PASS_REGULAR_EXPRESSION makes ctest ignore the exit
+# status, so the wrapper fails a run that does not exit 0 and withholds its output from the pattern.
+set(_cli_run ${CMAKE_COMMAND} -DCLI=${_cli} -DLOGDIR=${CMAKE_CURRENT_BINARY_DIR}/cli_logs
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake --)
 # A test that runs needlesteer-cli with ARGS (a ;-list) and passes when it exits with CODE and prints
 # a message on stderr (tests/app/expect_exit.cmake); callers add a PASS_REGULAR_EXPRESSION on the message.
 function(needlesteer_cli_exit_test name code args)
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} "-DARGS=${args}" -DEXPECT=${code}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+    -DLOG=${CMAKE_CURRENT_BINARY_DIR}/cli_logs/${name}.log -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   set_tests_properties(${name} PROPERTIES LABELS unit)
 endfunction()
-add_test(NAME cli.version COMMAND ${_cli} --version)
+add_test(NAME cli.harness COMMAND ${CMAKE_COMMAND} -DHERE=${CMAKE_CURRENT_SOURCE_DIR}
+  -DDIR=${CMAKE_CURRENT_BINARY_DIR}/cli_harness -P ${CMAKE_CURRENT_SOURCE_DIR}/check_harness.cmake)
+set_tests_properties(cli.harness PROPERTIES LABELS unit)
+add_test(NAME cli.version COMMAND ${_cli_run} --version)
 set_tests_properties(cli.version PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "^needlesteer-cli ${PROJECT_VERSION}\n$")
-add_test(NAME cli.help COMMAND ${_cli} --help)
+add_test(NAME cli.help COMMAND ${_cli_run} --help)
 set_tests_properties(cli.help PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "Commands:.*version.*demo.*bench")
-add_test(NAME cli.version_json COMMAND ${_cli} version --json)
+add_test(NAME cli.version_json COMMAND ${_cli_run} version --json)
 set_tests_properties(cli.version_json PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "\"VTK\": \"9\\.1")
 # Wrong command lines exit with status 2 and say what is wrong.
 foreach(_case "unknown-subcommand:frobnicate" "bad-option:version;--frobnicate" "bad-top-option:--frobnicate"
@@ -24,10 +31,10 @@ foreach(_case "unknown-subcommand:frobnicate" "bad-option:version;--frobnicate" 
 endforeach()
 # solve: runs a scene file (docs/scene-format.md); bad files exit 1 with the file's message, bad command lines 2.
 set(_scenes ${PROJECT_SOURCE_DIR}/tests/data/scenes)
-add_test(NAME cli.solve.json COMMAND ${_cli} solve ${_scenes}/paper_insertion.json --json)
+add_test(NAME cli.solve.json COMMAND ${_cli_run} solve ${_scenes}/paper_insertion.json --json)
 set_tests_properties(cli.solve.json PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "\"constraints\": \\[.*\"lambda\": \\[.*\"law\": \"bilateral\".*\"role\": \"robot_base\".*\"law\": \"sliding\".*\"coupling_points\": [1-9].*\"points\": {.*\"marker:12\".*\"needle_tip\": {.*\"position_m\": \\[.*\"punctured\": true.*\"steps\": 80.*\"timings_ms\": {.*\"cc\".*\"cd\".*\"fm\".*\"max\".*\"median\".*\"sc\".*\"total\".*\"units\": {.*\"position\": \"m\"")
-add_test(NAME cli.solve.human COMMAND ${_cli} solve ${_scenes}/cantilever_needle.json --steps 5)
+add_test(NAME cli.solve.human COMMAND ${_cli_run} solve ${_scenes}/cantilever_needle.json --steps 5)
 set_tests_properties(cli.solve.human PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "5 steps.*Final positions \\[mm\\]:.*needle_tip.*Punctured: no.*robot_base +bilateral.*Timings per step \\[ms\\].*total")
 # The elastica through solve (issue 17): a constant tip dead load of PL²/EI = 1, 2, 5, 10 on the paper's needle,
@@ -71,15 +78,15 @@ endforeach()
 # phantom and import (issue 5): the demo phantom read back in both formats, real DICOM files from
 # python3-pydicom, and failures that exit 1 with the file's message or 2 for a wrong command line.
 set(_phantom_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom)
-add_test(NAME cli.phantom.both COMMAND ${_cli} phantom --out ${_phantom_dir} --seed 3 --json)
+add_test(NAME cli.phantom.both COMMAND ${_cli_run} phantom --out ${_phantom_dir} --seed 3 --json)
 set_tests_properties(cli.phantom.both PROPERTIES LABELS unit FIXTURES_SETUP cli_phantom PASS_REGULAR_EXPRESSION
   "\"dicom_files\": 40.*\"ground_truth\": \"[^\"]*ground_truth.json\".*\"markers\": 25.*\"obstacle\": true.*\"seed\": 3.*\"size\": \\[[ \n]*260,[ \n]*140,[ \n]*40")
 add_test(NAME cli.phantom.nrrd_only
-  COMMAND ${_cli} phantom --out ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_nrrd --format nrrd --no-obstacle --json)
+  COMMAND ${_cli_run} phantom --out ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_nrrd --format nrrd --no-obstacle --json)
 set_tests_properties(cli.phantom.nrrd_only PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "\"dicom\": \"\".*\"nrrd\": \"[^\"]*phantom.nrrd\".*\"obstacle\": false")
 # Another set-up (issue 16): foam size, marker grid, pose and spacing on the command line, echoed in its JSON.
-add_test(NAME cli.phantom.geometry COMMAND ${_cli} phantom --out ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_geometry
+add_test(NAME cli.phantom.geometry COMMAND ${_cli_run} phantom --out ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_geometry
   --format nrrd --size 60x30x8 --markers 3x3 --pose 10,0,5 --spacing 1 --json)
 set_tests_properties(cli.phantom.geometry PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "\"foam_mm\": \\[[ \n]*60(\\.0)?,[ \n]*30(\\.0)?,[ \n]*8(\\.0)?[ \n]*\\].*\"marker_grid\": \\[[ \n]*3,[ \n]*3[ \n]*\\].*\"markers\": 9.*\"pose_deg\": \\[[ \n]*10(\\.0)?,[ \n]*0(\\.0)?,[ \n]*5(\\.0)?[ \n]*\\].*\"spacing_mm\": \\[[ \n]*1(\\.0)?,")
@@ -100,21 +107,21 @@ foreach(_case "size_form|--size;100x50|--size needs LxWxH"
   needlesteer_cli_exit_test(cli.phantom.exit2.${_name} 2 "phantom;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_bad;${_args}")
   set_tests_properties(cli.phantom.exit2.${_name} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${_expect}")
 endforeach()
-add_test(NAME cli.import.phantom_nrrd COMMAND ${_cli} import ${_phantom_dir}/phantom.nrrd --json)
+add_test(NAME cli.import.phantom_nrrd COMMAND ${_cli_run} import ${_phantom_dir}/phantom.nrrd --json)
 set_tests_properties(cli.import.phantom_nrrd PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
   PASS_REGULAR_EXPRESSION "\"format\": \"NRRD\".*\"origin_mm\": \\[[ \n]*-4.75,.*\"size\": \\[[ \n]*260,[ \n]*140,[ \n]*40.*\"warnings\": \\[\\]")
-add_test(NAME cli.import.phantom_dicom COMMAND ${_cli} import ${_phantom_dir}/dicom --json)
+add_test(NAME cli.import.phantom_dicom COMMAND ${_cli_run} import ${_phantom_dir}/dicom --json)
 set_tests_properties(cli.import.phantom_dicom PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
   PASS_REGULAR_EXPRESSION "\"format\": \"DICOM series\".*\"modality\": \"CT\".*\"series\": \\[.*\"slices\": 40.*\"size\": \\[[ \n]*260,[ \n]*140,[ \n]*40")
-add_test(NAME cli.import.phantom_human COMMAND ${_cli} import ${_phantom_dir}/phantom.nrrd)
+add_test(NAME cli.import.phantom_human COMMAND ${_cli_run} import ${_phantom_dir}/phantom.nrrd)
 set_tests_properties(cli.import.phantom_human PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
   PASS_REGULAR_EXPRESSION "size +260 × 140 × 40 voxels.*spacing +0.5, 0.5, 0.5 mm")
 set(_pydicom /usr/lib/python3/dist-packages/pydicom/data/test_files)
 if(EXISTS ${_pydicom}/CT_small.dcm)
-  add_test(NAME cli.import.ct_small COMMAND ${_cli} import ${_pydicom}/CT_small.dcm --json)
+  add_test(NAME cli.import.ct_small COMMAND ${_cli_run} import ${_pydicom}/CT_small.dcm --json)
   set_tests_properties(cli.import.ct_small PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
     "\"format\": \"DICOM\".*\"modality\": \"CT\".*\"origin_mm\": \\[[ \n]*-158.135803,.*\"size\": \\[[ \n]*128,[ \n]*128,[ \n]*1.*\"value_range\": \\[[ \n]*-896,[ \n]*1167")
-  add_test(NAME cli.import.gap COMMAND ${_cli} import ${_pydicom}/dicomdirtests/77654033/CT2 --json)
+  add_test(NAME cli.import.gap COMMAND ${_cli_run} import ${_pydicom}/dicomdirtests/77654033/CT2 --json)
   set_tests_properties(cli.import.gap PROPERTIES LABELS unit
     PASS_REGULAR_EXPRESSION "\"missing_slices\": 161.*\"warnings\": \\[[ \n]*\"missing slices: a gap of 202.5 mm")
   # NAME|ARGS|EXPECTED (a regular expression on the command's messages)
@@ -144,14 +151,14 @@ foreach(_case "import.exit2.no_path|import" "import.exit2.bad_option|import;x.nr
 endforeach()
 # segment (issue 5): the phantom written by cli.phantom.both, segmented into labels and geometry.
 add_test(NAME cli.segment.phantom_json
-  COMMAND ${_cli} segment ${_phantom_dir}/phantom.nrrd --out ${CMAKE_CURRENT_BINARY_DIR}/cli_segment --json)
+  COMMAND ${_cli_run} segment ${_phantom_dir}/phantom.nrrd --out ${CMAKE_CURRENT_BINARY_DIR}/cli_segment --json)
 set_tests_properties(cli.segment.phantom_json PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
   FIXTURES_SETUP cli_segment PASS_REGULAR_EXPRESSION
   "\"centerline_length_mm\": (79|80)\\.[0-9]+.*\"geometry\": \"[^\"]*geometry.json\".*\"labels\": \"[^\"]*labels.nrrd\".*\"markers\": 25.*\"obstacles\": 1.*\"warnings\": \\[\\]")
-add_test(NAME cli.segment.phantom_dicom_human COMMAND ${_cli} segment ${_phantom_dir}/dicom --out ${CMAKE_CURRENT_BINARY_DIR}/cli_segment_dicom)
+add_test(NAME cli.segment.phantom_dicom_human COMMAND ${_cli_run} segment ${_phantom_dir}/dicom --out ${CMAKE_CURRENT_BINARY_DIR}/cli_segment_dicom)
 set_tests_properties(cli.segment.phantom_dicom_human PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom
   PASS_REGULAR_EXPRESSION "foam +7[0-9.]+ mm³.*markers +25.*obstacles +1")
-add_test(NAME cli.segment.labels_readable COMMAND ${_cli} import ${CMAKE_CURRENT_BINARY_DIR}/cli_segment/labels.nrrd --json)
+add_test(NAME cli.segment.labels_readable COMMAND ${_cli_run} import ${CMAKE_CURRENT_BINARY_DIR}/cli_segment/labels.nrrd --json)
 set_tests_properties(cli.segment.labels_readable PROPERTIES LABELS unit FIXTURES_REQUIRED cli_segment
   PASS_REGULAR_EXPRESSION "\"size\": \\[[ \n]*260,[ \n]*140,[ \n]*40.*\"value_range\": \\[[ \n]*0,[ \n]*4")
 needlesteer_cli_exit_test(cli.segment.exit1.missing 1 "segment;${CMAKE_CURRENT_BINARY_DIR}/no_such.nrrd;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_segment_bad")
@@ -161,11 +168,12 @@ needlesteer_cli_exit_test(cli.segment.exit2.no_out 2 "segment;x.nrrd")
 # insert (issue 4): the closed loop of Fig. 11 on the built-in scenario and on a file; bad keys.
 set(_scenarios ${PROJECT_SOURCE_DIR}/tests/data/scenarios)
 add_test(NAME cli.insert.json
-  COMMAND ${_cli} insert --scenario paper --controller tissue.E=1040 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_insert --json)
-# With the controller's E 20 % off, the issue bounds the mean tip error by 1.1 mm (the paper's figure).
+  COMMAND ${_cli_run} insert --scenario paper --controller tissue.E=1040 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_insert --json)
+# With the controller's E 20 % off, it must reach with a mean tip error under 1.0 mm (issue 17; the paper's figure
+# is 1.1 mm; measured 0.383 mm, docs/validation.md).
 set_tests_properties(cli.insert.json PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
-  "\"commands\": [1-9][0-9]*,.*\"commands_per_second\": [0-9.e+]+,.*\"final_depth_mm\": 7[0-9]\\..*\"jacobian_space\": \"constraint\".*\"max_error_mm\": [0-9.e+-]+.*\"mean_error_mm\": (0\\.[0-9]+|1\\.0[0-9]*)[,\n].*\"phase_ms\": {[^}]*\"cc\".*\"cd\".*\"fm\".*\"sc\".*\"total\".*\"shaft_max_error_mm\".*\"shaft_mean_error_mm\".*\"status\": \"(reached|stuck)\"")
-add_test(NAME cli.insert.file COMMAND ${_cli} insert --scenario ${_scenarios}/softer_controller.json --plant markers.noise=5e-5)
+  "\"commands\": [1-9][0-9]*,.*\"commands_per_second\": [0-9.e+]+,.*\"final_depth_mm\": 7[0-9]\\..*\"jacobian_space\": \"constraint\".*\"max_error_mm\": [0-9.e+-]+.*\"mean_error_mm\": 0\\.[0-9]+[,\n].*\"phase_ms\": {[^}]*\"cc\".*\"cd\".*\"fm\".*\"sc\".*\"total\".*\"shaft_max_error_mm\".*\"shaft_mean_error_mm\".*\"status\": \"reached\"")
+add_test(NAME cli.insert.file COMMAND ${_cli_run} insert --scenario ${_scenarios}/softer_controller.json --plant markers.noise=5e-5)
 set_tests_properties(cli.insert.file PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "scenario softer-controller: .*tip error in the plant: mean 0\\.[0-9]+ mm.*commands/s")
 needlesteer_cli_exit_test(cli.insert.exit2.bad_key 2 "insert;--controller;tissue.Young=1000")
@@ -175,10 +183,10 @@ set_tests_properties(cli.insert.exit1.bad_file PROPERTIES LABELS unit PASS_REGUL
   "bad_key.json: .*plant.tissue.Young")
 # mesh (issue 5): the phantom meshed by CGAL near a target count and by the paper's 2592-element box mesher.
 add_test(NAME cli.mesh.cgal_json
-  COMMAND ${_cli} mesh ${_phantom_dir}/phantom.nrrd --out ${CMAKE_CURRENT_BINARY_DIR}/cli_mesh --target-tets 5000 --json)
+  COMMAND ${_cli_run} mesh ${_phantom_dir}/phantom.nrrd --out ${CMAKE_CURRENT_BINARY_DIR}/cli_mesh --target-tets 5000 --json)
 set_tests_properties(cli.mesh.cgal_json PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom PASS_REGULAR_EXPRESSION
   "\"markers_bound\": 25.*\"mesher\": \"cgal\".*\"quality\": {.*\"dihedral_deg\": {.*\"radius_edge\": {.*\"tets\": [2-9][0-9][0-9][0-9],.*\"trajectory_outside\": 0")
-add_test(NAME cli.mesh.box_human COMMAND ${_cli} mesh ${_phantom_dir}/phantom.nrrd --out ${CMAKE_CURRENT_BINARY_DIR}/cli_mesh_box --box)
+add_test(NAME cli.mesh.box_human COMMAND ${_cli_run} mesh ${_phantom_dir}/phantom.nrrd --out ${CMAKE_CURRENT_BINARY_DIR}/cli_mesh_box --box)
 set_tests_properties(cli.mesh.box_human PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom PASS_REGULAR_EXPRESSION
   "tetrahedra +2592 on 700 nodes, 72000 mm³.*dihedral +18\\.43[0-9]* … 90°.*markers +25 bound.*trajectory +[0-9]+ points embedded, 0 outside")
 foreach(_case "no_out|mesh;x.nrrd" "bad_target|mesh;x.nrrd;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_mesh_bad;--target-tets;100"
@@ -190,12 +198,12 @@ foreach(_case "no_out|mesh;x.nrrd" "bad_target|mesh;x.nrrd;--out;${CMAKE_CURRENT
 endforeach()
 # sweep and bench --scenario (issue 4): the sensitivity study in parallel, and the closed-loop benchmark.
 add_test(NAME cli.sweep.mu_n
-  COMMAND ${_cli} sweep --scenario paper --param mu_n --values 0.1,1.0 --max-commands 80
+  COMMAND ${_cli_run} sweep --scenario paper --param mu_n --values 0.1,1.0 --max-commands 80
           --out ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep --json)
 set_tests_properties(cli.sweep.mu_n PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
-  "\"param\": \"mu_n\".*\"runs\": \\[.*\"value\": \"0\\.1\",[^}]*\"status\": \"[a-z]+\",[^}]*\"mean_error_mm\": [0-9.e+-]+,[^}]*\"max_error_mm\"[^}]*\"shaft_mean_error_mm\"[^}]*\"shaft_max_error_mm\"[^}]*\"final_depth_mm\"[^}]*\"commands\": [1-9][0-9]*,[^}]*\"commands_per_second\".*\"value\": \"1\\.0\",[^}]*\"status\": \"stuck\"")
+  "\"param\": \"mu_n\".*\"runs\": \\[.*\"value\": \"0\\.1\",[^}]*\"status\": \"progressing\",[^}]*\"mean_error_mm\": [0-9.e+-]+,[^}]*\"max_error_mm\"[^}]*\"shaft_mean_error_mm\"[^}]*\"shaft_max_error_mm\"[^}]*\"final_depth_mm\"[^}]*\"commands\": [1-9][0-9]*,[^}]*\"commands_per_second\".*\"value\": \"1\\.0\",[^}]*\"status\": \"stuck\"")
 add_test(NAME cli.sweep.human
-  COMMAND ${_cli} sweep --param d_n --values 0.005 --max-commands 20 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_human)
+  COMMAND ${_cli_run} sweep --param d_n --values 0.005 --max-commands 20 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_human)
 set_tests_properties(cli.sweep.human PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "controller d_n \\(1 runs.*value +status +mean\\(mm\\).*0\\.005 +[a-z]+ +[0-9.]+")
 foreach(_case "bad_param|sweep;--param;mu_x;--values;1;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_bad|controller.mu_x"
@@ -213,7 +221,7 @@ endforeach()
 needlesteer_cli_exit_test(cli.sweep.exit1.bad_file 1
   "sweep;--scenario;${_scenarios}/bad_key.json;--param;mu_n;--values;0.1;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_sweep_bad")
 set_tests_properties(cli.sweep.exit1.bad_file PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "bad_key.json")
-add_test(NAME cli.bench.scenario COMMAND ${_cli} bench --scenario paper --commands 40 --json)
+add_test(NAME cli.bench.scenario COMMAND ${_cli_run} bench --scenario paper --commands 40 --json)
 set_tests_properties(cli.bench.scenario PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "\"commands_per_second\": [0-9.e+]+,.*\"constraint_space_speedup\": [0-9.e+]+,.*\"motion_space_commands_per_second\": [0-9.e+]+,.*\"phase_ms\": {[^}]*\"cc\"[^}]*\"cd\"[^}]*\"fm\"[^}]*\"sc\"[^}]*\"total\"")
 # Converged steps (issue 17): their iterations per step and the cost against the one-step scheme, in one run.
@@ -226,7 +234,7 @@ set_tests_properties(cli.bench.exit2.newton_one PROPERTIES LABELS unit PASS_REGU
 needlesteer_cli_exit_test(cli.bench.exit2.commands_without_scenario 2 "bench;--commands;10")
 set_tests_properties(cli.bench.exit2.commands_without_scenario PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--scenario")
 # The headless demo (scripts/demo.sh without a display): the closed loop on the paper scenario reaches its end.
-add_test(NAME cli.demo.json COMMAND ${_cli} demo --json)
+add_test(NAME cli.demo.json COMMAND ${_cli_run} demo --json)
 set_tests_properties(cli.demo.json PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
   PASS_REGULAR_EXPRESSION "\"status\": \"reached\"")
 # Further CLI tests, one file per subject (tests_<subject>.cmake), using the helpers above.

@@ -3,16 +3,16 @@
 # the closed loop and its benchmark on that case's own model; wrong command lines exit 2, bad inputs 1.
 set(_plan_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_plan)
 set(_plan_case ${_plan_dir}/phantom.nscase)
-add_test(NAME cli.plan.box COMMAND ${_cli} plan ${_phantom_dir}/phantom.nrrd --out ${_plan_case} --box --json)
+add_test(NAME cli.plan.box COMMAND ${_cli_run} plan ${_phantom_dir}/phantom.nrrd --out ${_plan_case} --box --json)
 set_tests_properties(cli.plan.box PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom FIXTURES_SETUP cli_plan
   PASS_REGULAR_EXPRESSION
   "\"case\": \"[^\"]*phantom.nscase\".*\"markers\": 25,.*\"mesher\": \"box\",.*\"name\": \"phantom\",.*\"nodes\": 700,.*\"supports\": 16,.*\"supports_selector\": \"corner-edges\".*\"tets\": 2592,.*\"trajectory\": {.*\"length_mm\": (79|80)(\\.[0-9]*)?.*\"points_outside_mesh\": 0.*\"warnings\": \\[\\]")
-add_test(NAME cli.plan.dicom_faces COMMAND ${_cli} plan ${_phantom_dir}/dicom --out ${_plan_dir}/faces.nscase --box
+add_test(NAME cli.plan.dicom_faces COMMAND ${_cli_run} plan ${_phantom_dir}/dicom --out ${_plan_dir}/faces.nscase --box
   --supports faces:length-,thickness-)
 set_tests_properties(cli.plan.dicom_faces PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom PASS_REGULAR_EXPRESSION
   "case 'faces', box mesher.*tetrahedra +2592 on 700 nodes.*markers +25.*supports +[1-9][0-9]* nodes \\(faces:length-,thickness-\\).*trajectory +(79|80)(\\.[0-9]*)? mm from the thread")
 add_test(NAME cli.insert.case
-  COMMAND ${_cli} insert --case ${_plan_case} --set max_commands=60 --out ${_plan_dir}/insert --json)
+  COMMAND ${_cli_run} insert --case ${_plan_case} --set max_commands=60 --out ${_plan_dir}/insert --json)
 set_tests_properties(cli.insert.case PROPERTIES LABELS unit FIXTURES_REQUIRED cli_plan FIXTURES_SETUP cli_plan_insert
   ENVIRONMENT "OPENBLAS_NUM_THREADS=1" PASS_REGULAR_EXPRESSION
   "\"case\": \"[^\"]*phantom.nscase\",.*\"commands\": [1-9][0-9]*,.*\"commands_per_second\": [0-9.e+]+,.*\"max_error_mm\": [0-9.e+-]+,.*\"mean_error_mm\": [0-9.e+-]+,.*\"model\": {[^}]*\"markers\": 25,[^}]*\"nodes\": 700,[^}]*\"supports\": 16,[^}]*\"tets\": 2592[^}]*}.*\"scenario\": \"phantom\".*\"status\": \"[a-z]+\"")
@@ -21,13 +21,13 @@ add_test(NAME cli.insert.case_files COMMAND ${CMAKE_COMMAND} -DDIR=${_plan_dir}/
   "-DTEXTS=report.json:\"case\": \"[^\"]*phantom.nscase\"|timeseries.csv:^command,depth_mm,tip_error_mm,"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report_files.cmake)
 set_tests_properties(cli.insert.case_files PROPERTIES LABELS unit FIXTURES_REQUIRED cli_plan_insert)
-add_test(NAME cli.bench.case COMMAND ${_cli} bench --case ${_plan_case} --commands 20 --json)
+add_test(NAME cli.bench.case COMMAND ${_cli_run} bench --case ${_plan_case} --commands 20 --json)
 set_tests_properties(cli.bench.case PROPERTIES LABELS unit FIXTURES_REQUIRED cli_plan ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
   PASS_REGULAR_EXPRESSION
   "\"case\": \"[^\"]*phantom.nscase\",.*\"commands_per_second\": [0-9.e+]+,.*\"constraint_space_speedup\": [0-9.e+]+,.*\"model\": {[^}]*\"tets\": 2592[^}]*}.*\"motion_space_commands_per_second\": [0-9.e+]+,.*\"phase_ms\": {[^}]*\"cc\"[^}]*\"cd\"[^}]*\"fm\"[^}]*\"sc\"[^}]*\"total\".*\"warped_cache_mb\": {[^}]*\"budget_each\": 256\.0,[^}]*\"controller\": [0-9.e+-]+,[^}]*\"plant\": [0-9.e+-]+")
 # The box mesher refuses a foam turned on the table (its box of bounds would be the wrong shape).
 set(_tilted_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_phantom_tilted)
-add_test(NAME cli.plan.tilted_phantom COMMAND ${_cli} phantom --out ${_tilted_dir} --format nrrd --pose 15,10,0 --json)
+add_test(NAME cli.plan.tilted_phantom COMMAND ${_cli_run} phantom --out ${_tilted_dir} --format nrrd --pose 15,10,0 --json)
 set_tests_properties(cli.plan.tilted_phantom PROPERTIES LABELS unit FIXTURES_SETUP cli_phantom_tilted)
 needlesteer_cli_exit_test(cli.plan.exit1.box_tilted 1 "plan;${_tilted_dir}/phantom.nrrd;--out;${_plan_dir}/tilted.nscase;--box")
 set_tests_properties(cli.plan.exit1.box_tilted PROPERTIES FIXTURES_REQUIRED cli_phantom_tilted PASS_REGULAR_EXPRESSION
@@ -82,9 +82,9 @@ foreach(_case "thick_box|--size~100x50x15~--markers~4x3~--thread~60,5|--box"
   string(REPLACE "~" ";" _phantom_args "${_phantom_args}")
   string(REPLACE "~" ";" _plan_args "${_plan_args}")
   set(_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_e2e_${_name})
-  add_test(NAME cli.e2e.${_name}.phantom COMMAND ${_cli} phantom --out ${_dir}/ct --format nrrd ${_phantom_args})
+  add_test(NAME cli.e2e.${_name}.phantom COMMAND ${_cli_run} phantom --out ${_dir}/ct --format nrrd ${_phantom_args})
   set_tests_properties(cli.e2e.${_name}.phantom PROPERTIES LABELS unit FIXTURES_SETUP cli_e2e_${_name}_ct)
-  add_test(NAME cli.e2e.${_name}.plan COMMAND ${_cli} plan ${_dir}/ct/phantom.nrrd --out ${_dir}/case.nscase ${_plan_args})
+  add_test(NAME cli.e2e.${_name}.plan COMMAND ${_cli_run} plan ${_dir}/ct/phantom.nrrd --out ${_dir}/case.nscase ${_plan_args})
   set_tests_properties(cli.e2e.${_name}.plan PROPERTIES LABELS unit FIXTURES_REQUIRED cli_e2e_${_name}_ct
     FIXTURES_SETUP cli_e2e_${_name}_case)
   add_test(NAME cli.e2e.${_name}.insert COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
@@ -97,7 +97,7 @@ endforeach()
 # times the box's 2592) as the plant, the box plan of cli.plan.box as the controller. It must reach; its
 # errors are the first measure of the loop against a model other than its own (docs/validation.md).
 set(_pair_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_plant_case)
-add_test(NAME cli.plant_case.plan COMMAND ${_cli} plan ${_phantom_dir}/phantom.nrrd --out ${_pair_dir}/cgal.nscase --target-tets 10000)
+add_test(NAME cli.plant_case.plan COMMAND ${_cli_run} plan ${_phantom_dir}/phantom.nrrd --out ${_pair_dir}/cgal.nscase --target-tets 10000)
 set_tests_properties(cli.plant_case.plan PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom FIXTURES_SETUP cli_plant_case)
 add_test(NAME cli.plant_case.insert COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
   "-DARGS=insert;--case;${_plan_case};--plant-case;${_pair_dir}/cgal.nscase;--out;${_pair_dir}/run;--json"
@@ -110,7 +110,7 @@ set_tests_properties(cli.plant_case.insert PROPERTIES LABELS unit FIXTURES_REQUI
 # stall of the insertion (the controller's stall detection starts at the puncture). It must reach; its errors
 # are not yet the paper's figures on every such mesh (docs/validation.md), so they are reported, not bounded.
 set(_big_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_plan_25k)
-add_test(NAME cli.e2e.cgal_25k.plan COMMAND ${_cli} plan ${_phantom_dir}/phantom.nrrd --out ${_big_dir}/case.nscase --target-tets 27000)
+add_test(NAME cli.e2e.cgal_25k.plan COMMAND ${_cli_run} plan ${_phantom_dir}/phantom.nrrd --out ${_big_dir}/case.nscase --target-tets 27000)
 set_tests_properties(cli.e2e.cgal_25k.plan PROPERTIES LABELS unit FIXTURES_REQUIRED cli_phantom FIXTURES_SETUP cli_plan_25k)
 add_test(NAME cli.e2e.cgal_25k.insert COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
   "-DARGS=insert;--case;${_big_dir}/case.nscase;--out;${_big_dir}/run;--json"

@@ -15,10 +15,10 @@ if(_sqlite3_cli)
   needlesteer_cli_exit_test(cli.replay.exit1.damaged 1 "replay;${_rec_dir}/damaged.nsrec;--json")
   set_tests_properties(cli.replay.exit1.damaged PROPERTIES LABELS unit FIXTURES_REQUIRED cli_replay_damaged
     PASS_REGULAR_EXPRESSION "cannot open recording '[^']*damaged.nsrec': the file is damaged")
-  add_test(NAME cli.replay.json COMMAND ${_cli} replay ${_rec} --json)
+  add_test(NAME cli.replay.json COMMAND ${_cli_run} replay ${_rec} --json)
   set_tests_properties(cli.replay.json PROPERTIES LABELS unit FIXTURES_REQUIRED cli_replay PASS_REGULAR_EXPRESSION
     "\"commands\": 3,.*\"duration_s\": 0\\.04,.*\"events\": 2,.*\"final_depth_mm\": 0\\.6[0-9]*,.*\"final_error_mm\": 0\\.42[0-9]*,.*\"frames\": 2,.*\"observations\": 1,.*\"schema_version\": 1,.*\"started_utc\": \"2026-12-13T04:30:00\\.000Z\",.*\"status\": \"reached\"")
-  add_test(NAME cli.replay.csv COMMAND ${_cli} replay ${_rec} --csv ${_rec_dir}/csv)
+  add_test(NAME cli.replay.csv COMMAND ${_cli_run} replay ${_rec} --csv ${_rec_dir}/csv)
   set_tests_properties(cli.replay.csv PROPERTIES LABELS unit FIXTURES_REQUIRED cli_replay PASS_REGULAR_EXPRESSION
     "commands +3\n.*final error +0\\.42 mm.*status +reached.*wrote [^\n]*robot_commands\\.csv.*wrote [^\n]*controller_states\\.csv")
 endif()
@@ -35,11 +35,11 @@ needlesteer_cli_exit_test(cli.replay.exit2.bad_option 2 "replay;x.nsrec;--frobni
 # cx = 342.3, cy = 235.6, RMS 0.393 px with a fixed aspect ratio).
 set(_ocv_data /usr/share/doc/opencv-doc/examples/data)
 if(EXISTS ${_ocv_data}/left_intrinsics.yml)
-  add_test(NAME cli.calibrate_camera.json COMMAND ${_cli} calibrate-camera --images "${_ocv_data}/left[0-9][0-9].jpg"
+  add_test(NAME cli.calibrate_camera.json COMMAND ${_cli_run} calibrate-camera --images "${_ocv_data}/left[0-9][0-9].jpg"
     --board 9x6 --square 25 --fix-aspect-ratio --out ${CMAKE_CURRENT_BINARY_DIR}/cli_camera/left.yml --json)
   set_tests_properties(cli.calibrate_camera.json PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
     "\"cx\": 34[0-4]\\.[0-9]+,.*\"cy\": 23[3-8]\\.[0-9]+,.*\"distortion\": \\[.*\"fx\": 53[0-9]\\.[0-9]+,.*\"fy\": 53[0-9]\\.[0-9]+,.*\"image_size\": \\[[ \n]*640,[ \n]*480.*\"images_used\": \\[.*left14\\.jpg\".*\"rms_px\": 0\\.(3[6-9]|4[0-3])[0-9]*")
-  add_test(NAME cli.calibrate_camera.human COMMAND ${_cli} calibrate-camera --images "${_ocv_data}/left0[1-5].jpg"
+  add_test(NAME cli.calibrate_camera.human COMMAND ${_cli_run} calibrate-camera --images "${_ocv_data}/left0[1-5].jpg"
     --board 9x6 --square 25 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_camera/left5.yml)
   set_tests_properties(cli.calibrate_camera.human PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
     "calibrated from 5 of 5 images \\(640 × 480 px\\).*fx [0-9.]+ +fy.*RMS reprojection error 0\\.[0-9]+ px.*saved [^\n]*left5.yml")

@@ -1,0 +1,41 @@
+# The CLI tests' harness can fail (issue 18): a program that prints the text a test looks for but exits with
+# the wrong status must fail under run_cli.cmake and expect_exit.cmake, and its text must not reach the
+# test's pattern. A fake program (a shell script written here) prints MARK on stdout and stderr and exits
+# with its first argument. DIR: a scratch folder.
+file(MAKE_DIRECTORY "${DIR}")
+set(fake "${DIR}/fake_cli.sh")
+file(WRITE "${fake}" "#!/bin/sh\nprintf 'MARK from the fake\\n'\nprintf 'MARK on stderr\\n' >&2\nexit \"$1\"\n")
+file(CHMOD "${fake}" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
+set(failures "")
+function(run expectRc script extra)
+  execute_process(COMMAND ${CMAKE_COMMAND} -DCLI=${fake} -DLOGDIR=${DIR}/logs ${extra} -P ${HERE}/${script} ${ARGN}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  set(rc "${rc}" PARENT_SCOPE)
+  set(text "${out}${err}" PARENT_SCOPE)
+endfunction()
+# run_cli.cmake: exit 3 fails and hides MARK; exit 0 passes and shows it.
+run(x run_cli.cmake "-DEXPECT=0" -- 3)
+if(rc EQUAL 0 OR text MATCHES "MARK")
+  string(APPEND failures "run_cli.cmake, the program exits 3: rc ${rc}, output '${text}'\n")
+endif()
+run(x run_cli.cmake "-DEXPECT=0" -- 0)
+if(NOT rc EQUAL 0 OR NOT text MATCHES "MARK from the fake" OR NOT text MATCHES "MARK on stderr")
+  string(APPEND failures "run_cli.cmake, the program exits 0: rc ${rc}, output '${text}'\n")
+endif()
+# expect_exit.cmake, expecting 2: exit 0 fails and hides MARK (with and without a LOG); exit 2 passes.
+run(x expect_exit.cmake "-DEXPECT=2;-DARGS=0;-DLOG=${DIR}/expect.log")
+if(rc EQUAL 0 OR text MATCHES "MARK")
+  string(APPEND failures "expect_exit.cmake with LOG, the program exits 0: rc ${rc}, output '${text}'\n")
+endif()
+run(x expect_exit.cmake "-DEXPECT=2;-DARGS=0")
+if(rc EQUAL 0 OR text MATCHES "MARK")
+  string(APPEND failures "expect_exit.cmake, the program exits 0: rc ${rc}, output '${text}'\n")
+endif()
+run(x expect_exit.cmake "-DEXPECT=2;-DARGS=2")
+if(NOT rc EQUAL 0 OR NOT text MATCHES "MARK on stderr")
+  string(APPEND failures "expect_exit.cmake, the program exits 2: rc ${rc}, output '${text}'\n")
+endif()
+if(failures)
+  message(FATAL_ERROR "${failures}")
+endif()
+message(STATUS "the harness fails wrong exit codes and withholds their output")
