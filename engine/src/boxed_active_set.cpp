@@ -47,7 +47,9 @@ bool BoxedActiveSet::solve(const Eigen::VectorXd& d, Eigen::VectorXd& lambda) {
   const bool warm = lambda.size() == n && lambda.allFinite();
   for (std::size_t k = 0; k < rows_.size(); ++k) {
     const double b = rows_[k].bound, l = warm ? lambda(rows_[k].row) : 0.0;
-    slide_[k] = b == 0.0 ? 1 : (std::isfinite(b) && std::abs(l) >= b * (1 - 1e-12) ? (l > 0 ? 1 : -1) : 0);
+    // A slide is stored at exactly ±b; a force past b is a stick that a hysteresis kept, and stays one.
+    const bool atBound = std::isfinite(b) && std::abs(std::abs(l) - b) <= 1e-12 * b;
+    slide_[k] = b == 0.0 ? 1 : (atBound ? (l > 0 ? 1 : -1) : 0);
   }
   if (!warm) lambda.setZero(n);
   const double slipTolerance =

@@ -109,7 +109,11 @@ Status InverseController::forwardStep(const Pose& pose, CommandTimes& times) {
   }
   scene_->setRobotPose(pose);
   auto r = scene_->step();  // a failed step puts the robot pose back too
-  if (!r) return makeError(r.error());
+  if (!r) {  // rolled back: p̄ is the state the scene is back at
+    if (Status st = prevNeedle_.restoreState(scene_->needle().saveState()); !st) return st;
+    prevTissue_ = scene_->tissue().positions();
+    return makeError(r.error());
+  }
   // p̄ for the next Jacobian: the needle and tissue that the step's last linearisation was made about
   // (before the step; with Newton steps, before the last iteration, i.e. at the converged state).
   const SceneState& linearised = scene_->linearisationState();
@@ -167,6 +171,7 @@ Result<Jacobian4x6> InverseController::constraintSpaceJacobian() {
     std::vector<ConstraintBlock> blocks;
     for (const auto& b : s.rows().blocks())
       if (b.firstRow < obs) blocks.push_back(b);
+    applyFrictionHysteresis(s.newtonSettings(), freeMarkers_);  // the law the step's λ obeys
     if (Status st = freeMarkers_.prepare(w.topLeftCorner(obs, obs), std::move(blocks)); !st)
       return makeError("controller: constraint problem without the markers: " + st.error());
     markerShift_.noalias() = w.topRightCorner(obs, n - obs) * s.lambda().tail(n - obs);

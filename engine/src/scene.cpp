@@ -218,10 +218,14 @@ double Scene::outOfBalance() const {
   return r;
 }
 
+void applyFrictionHysteresis(const NewtonSettings& newton, GaussSeidelSolver& solver) {
+  if (newton.maxIterations > 1) solver.setFrictionHysteresis(newton.forceTolerance, newton.displacementTolerance);
+  else solver.setFrictionHysteresis(0.0, 0.0);
+}
+
 void Scene::setNewtonSettings(const NewtonSettings& s) {
   newton_ = s;
-  if (newton_.maxIterations > 1) solver_.setFrictionHysteresis(newton_.forceTolerance, newton_.displacementTolerance);
-  else solver_.setFrictionHysteresis(0.0, 0.0);
+  applyFrictionHysteresis(newton_, solver_);
 }
 
 Result<StepReport> Scene::step() {

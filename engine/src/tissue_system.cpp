@@ -67,7 +67,8 @@ Status TissueSystem::assembleAndFactorise(SparseCholesky& chol) {
   if (chol.size() != a_.rows())
     if (Status st = chol.analyze(a_); !st) return st;
   Status st = chol.factorize(a_);
-  if (!st && tangent_ == TissueTangent::full) {  // not positive definite: this step on R K0 Rᵀ
+  if (!st && tangent_ == TissueTangent::full && st.error().find("not positive definite") != std::string::npos) {
+    // this step on R K0 Rᵀ
     ++tangentFallbacks_;
     if (Status as = assembleSystem(a_); !as) return as;
     st = chol.factorize(a_);

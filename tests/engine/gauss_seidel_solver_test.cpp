@@ -347,7 +347,7 @@ TEST(ConstraintSolver, ShaftFrictionHysteresisKeepsAStateWithinItsTolerances) {
   };
   for (const Case& c : {
            Case{0.249, 1e-6, -0.2, -0.25},     // sticks, 0.001 N over its bound: kept
-           Case{0.249, 1e-6, -0.249, -0.249},  // slides at it, slip +4 µm with the force: kept
+           Case{0.249, 1e-6, -0.249, -0.249},  // slides at it, slip +4 µm with the force (the exact law too)
            Case{0.2, 1e-6, -0.1, -0.2},        // 0.05 N over: slides
            Case{0.251, 1e-5, -0.251, -0.251},  // slides, slip 4 µm against the force, under 10 µm: kept
            Case{0.251, 1e-6, -0.251, -0.25},   // the same over 1 µm: sticks
@@ -363,6 +363,11 @@ TEST(ConstraintSolver, ShaftFrictionHysteresisKeepsAStateWithinItsTolerances) {
     EXPECT_NEAR(lambda(0), c.force, 1e-12) << "bound " << c.bound << " start " << c.start;
     EXPECT_NEAR(solver.violation()(0), 1e-3 + 4e-3 * c.force, 1e-14);  // δ_a = δ_free + w_a λ_a
     EXPECT_NEAR(lambda(1), 1.0, 1e-12);
+    // The next solve (the next Newton iteration, a re-solve of the inverse loop), warm-started from this one,
+    // keeps the state: a stick kept past its bound is not read back as a slide.
+    const Eigen::VectorXd first = lambda;
+    ASSERT_TRUE(solver.solve(deltaFree, lambda).ok());
+    EXPECT_NEAR(lambda(0), first(0), 1e-12) << "bound " << c.bound << " start " << c.start << ", second solve";
   }
   // Without it, the exact law whatever the start.
   auto exact = tightSolver(1e-14, true);

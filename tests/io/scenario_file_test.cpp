@@ -67,7 +67,8 @@ TEST(ScenarioFile, EveryValueOfAFileLandsInItsField) {
     "model": {"mu_n": 0.3, "d_n": 0.01},
     "plant": {"tissue": {"E": 1500, "nu": 0.42, "cells": [12, 4, 2]}, "needle": {"E": 1.9e11},
               "markers": {"noise": 5e-5, "latency": 2, "seed": 9, "hold": true}, "solver": {"step_length": 0.9}},
-    "controller": {"tissue": {"E": 1200}, "solver": {"tissue": "exact"}, "eta": 0.5, "max_speed": 0.01,
+    "controller": {"tissue": {"E": 1200}, "solver": {"tissue": "exact", "tissue_tangent": "full", "needle_tangent": "full"},
+                   "eta": 0.5, "max_speed": 0.01,
                    "jacobian_markers": "forces"},
     "trajectory": {"points": [[0.001, 0.03, 0.005], [0.04, 0.032, 0.005], [0.07, 0.036, 0.004]]},
     "obstacle": {"center": [0.05, 0.02, 0.005], "radius": 0.002},
@@ -95,6 +96,9 @@ TEST(ScenarioFile, EveryValueOfAFileLandsInItsField) {
   EXPECT_DOUBLE_EQ(s.controller.tissueE, 1200);
   EXPECT_EQ(s.controller.solver, engine::TissueSolverMode::exact);
   EXPECT_EQ(s.plant.solver, engine::TissueSolverMode::warped);  // the paper's, untouched
+  EXPECT_EQ(s.controller.tissueTangent, engine::TissueTangent::full);
+  EXPECT_EQ(s.controller.needleTangent, engine::BeamTangent::full);
+  EXPECT_EQ(s.plant.tissueTangent, engine::TissueTangent::material);
   EXPECT_DOUBLE_EQ(s.controller.tissueNu, 0.45);
   EXPECT_DOUBLE_EQ(s.eta, 0.5);
   EXPECT_DOUBLE_EQ(s.maxSpeed, 0.01);
@@ -233,6 +237,11 @@ void expectSameModel(const engine::ModelParameters& a, const engine::ModelParame
   EXPECT_EQ(a.holdMarkers, b.holdMarkers) << side;
   EXPECT_EQ(a.stepLength, b.stepLength) << side;
   EXPECT_EQ(a.maxStepMove, b.maxStepMove) << side;
+  EXPECT_EQ(a.newtonIterations, b.newtonIterations) << side;
+  EXPECT_EQ(a.newtonTolerance, b.newtonTolerance) << side;
+  EXPECT_EQ(a.axialLaw, b.axialLaw) << side;
+  EXPECT_EQ(a.needleTangent, b.needleTangent) << side;
+  EXPECT_EQ(a.tissueTangent, b.tissueTangent) << side;
 }
 
 void expectSameScenario(const engine::Scenario& a, const engine::Scenario& b) {
@@ -321,6 +330,11 @@ TEST(ScenarioFile, EveryChangedFieldIsWrittenAndReadBackExactly) {
     m.markerLatency = static_cast<int>(k);
     m.markerSeed = 40000u + static_cast<unsigned>(k);
     m.holdMarkers = true;
+    m.newtonIterations = 10 + static_cast<int>(k);
+    m.newtonTolerance = 1e-7 * k;
+    m.axialLaw = engine::InsertionParameters::AxialLaw::coulomb;
+    m.needleTangent = engine::BeamTangent::full;
+    m.tissueTangent = engine::TissueTangent::full;
   };
   change(s.plant, 1);
   change(s.controller, 2);

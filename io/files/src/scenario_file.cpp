@@ -56,7 +56,9 @@ Kind kindOf(const std::string& fullKey) {
   for (const char* side : {"plant.", "controller."}) {
     if (key.rfind(side, 0) == 0) key = key.substr(std::string(side).size());
   }
-  if (key == "name" || key == "solver.tissue" || key == "contact.normal" || key == "axial_law" || key == "loop.mode" || key == "jacobian_markers") return Kind::string;
+  if (key == "name" || key == "solver.tissue" || key == "contact.normal" || key == "axial_law" || key == "loop.mode" || key == "jacobian_markers" ||
+      key == "solver.needle_tangent" || key == "solver.tissue_tangent")
+    return Kind::string;
   if (key == "markers.hold") return Kind::boolean;
   if (key == "tissue.cells" || key == "trajectory.points" || key == "trajectory.paper") return Kind::array;
   return Kind::number;
@@ -75,7 +77,7 @@ engine::Status checkKind(const json& v, const std::string& key, const std::strin
 engine::Status checkModelKeys(const json& obj, const std::string& prefix, const std::string& name) {
   static const char* keys[] = {"tissue.E", "tissue.nu", "tissue.cells", "solver.tissue", "solver.step_length", "solver.max_step_move",
                                "solver.fast_step_limit", "solver.newton_iterations", "solver.newton_tolerance",
-                               "contact.normal", "axial_law", "mu_n", "d_n",
+                               "solver.needle_tangent", "solver.tissue_tangent", "contact.normal", "axial_law", "mu_n", "d_n",
                                "needle.E", "markers.noise", "markers.latency", "markers.seed", "markers.hold"};
   for (const auto& [k, v] : obj.items()) {
     const std::string key = prefix.empty() ? k : prefix + "." + k;
@@ -144,6 +146,8 @@ nlohmann::ordered_json modelJson(const engine::ModelParameters& m) {
   j["solver"]["fast_step_limit"] = m.fastStepLimit;
   j["solver"]["newton_iterations"] = m.newtonIterations;
   j["solver"]["newton_tolerance"] = m.newtonTolerance;
+  j["solver"]["needle_tangent"] = m.needleTangent == engine::BeamTangent::full ? "full" : "material";
+  j["solver"]["tissue_tangent"] = m.tissueTangent == engine::TissueTangent::full ? "full" : "material";
   j["contact"]["normal"] = m.smoothContactNormal ? "smooth" : "facet";
   j["axial_law"] = m.axialLaw == engine::InsertionParameters::AxialLaw::coulomb ? "coulomb" : "paper";
   j["mu_n"] = m.muN;

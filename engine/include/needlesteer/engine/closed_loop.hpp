@@ -115,7 +115,7 @@ std::vector<Vec3> paperTrajectory(double depth = 0.080, double lateralOffset = 0
 
 // Sets one value by its dotted key. Model keys (tissue.E, tissue.nu, tissue.cells "24,6,3",
 // solver.tissue, solver.step_length, solver.max_step_move, solver.fast_step_limit, solver.newton_iterations,
-// solver.newton_tolerance, axial_law (paper|coulomb), contact.normal (facet|smooth), mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed,
+// solver.newton_tolerance, solver.needle_tangent and solver.tissue_tangent (material|full), axial_law (paper|coulomb), contact.normal (facet|smooth), mu_n, d_n, needle.E, markers.noise, markers.latency, markers.seed,
 // markers.hold) apply to both simulations, or to one with the prefix "plant." or "controller.";
 // scenario keys: name, trajectory.points "x,y,z;x,y,z;...", trajectory.paper "depth,offset", obstacle
 // "x,y,z,r" or "none", max_commands, controller.eta, controller.max_speed, controller.jacobian_markers

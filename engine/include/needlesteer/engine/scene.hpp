@@ -40,6 +40,10 @@ struct NewtonSettings {
   Status validate() const;
 };
 
+// The shaft friction's hysteresis that a solver of these steps uses (GaussSeidelSolver::setFrictionHysteresis):
+// Newton's own tolerances for Newton steps, none (the exact law) for the one-step scheme.
+void applyFrictionHysteresis(const NewtonSettings& newton, GaussSeidelSolver& solver);
+
 struct SceneDescription {
   TetMesh mesh;
   std::vector<ElasticMaterial> materials{{1300.0, 0.45}};  // per region
