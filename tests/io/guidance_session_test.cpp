@@ -188,7 +188,8 @@ TEST(GuidanceSession, ARobotFaultStopsTheSession) {
   ASSERT_TRUE(test::reachState(link, RobotState::fault));
   ASSERT_TRUE((*s)->wait(30s));
   EXPECT_EQ((*s)->result()->value().status, "cancelled");
-  EXPECT_EQ((*s)->reason(), "the robot left the insertion (fault)");
+  // The session says why the robot left: its link's reason for the fault (the lost link).
+  EXPECT_EQ((*s)->reason().rfind("the robot left the insertion (fault: link lost", 0), 0u) << (*s)->reason();
   RecordingSamples recorded;
   ASSERT_NO_FATAL_FAILURE(readRecording(o.recordingPath, recorded));
   const auto fault = std::find_if(recorded.events.begin(), recorded.events.end(), [](const EventSample& e) {

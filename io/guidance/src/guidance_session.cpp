@@ -239,7 +239,14 @@ void GuidanceSession::followWithRobot(int command, const engine::Pose& commanded
     return;
   }
   if (rs != RobotState::inserting) {
-    if (robotWasMoving_ && !robotMayMove(rs)) refuse("the robot left the insertion (" + std::string(robotStateName(rs)) + ")");
+    if (robotWasMoving_ && !robotMayMove(rs)) {
+      std::string why;
+      {
+        std::lock_guard lock(robotReasonMutex_);
+        why = robotReason_;
+      }
+      refuse("the robot left the insertion (" + std::string(robotStateName(rs)) + (why.empty() ? "" : ": " + why) + ")");
+    }
     following_ = false;
     return;
   }
@@ -476,9 +483,14 @@ void GuidanceSession::onPlant(const engine::ClosedLoopSample& s, const engine::S
 void GuidanceSession::run() {
   // The link's events go into the incident record while the session runs (faults, STATUS, ACKs,
   // clamped targets, rejected messages), beside the robot panel's log.
-  if (options_.robot && recording_) {
+  if (options_.robot) {
     RecordingWriter* rec = recording_.get();
-    options_.robot->setEventTap([rec](const RobotEvent& e) {
+    options_.robot->setEventTap([this, rec](const RobotEvent& e) {
+      if (e.kind == RobotEventKind::stateChanged) {
+        std::lock_guard lock(robotReasonMutex_);
+        robotReason_ = e.text;
+      }
+      if (!rec) return;
       if (auto s = recordedRobotEvent(e)) {  // a pose (100 a second) costs no clock read
         s->time = rec->now();
         rec->add(std::move(*s));

@@ -159,6 +159,12 @@ class GuidanceSession {
   int plantSteps_ = 0;                // worker thread
   std::chrono::steady_clock::time_point started_, lastFrame_;
 
+  // Why the robot's link last changed state (its event's text, from the link's event tap): a session that
+  // stops because the robot left the insertion says why the robot did. Its own lock: the tap runs under the
+  // link's event lock, and nothing here calls the link while holding it.
+  std::mutex robotReasonMutex_;
+  std::string robotReason_;
+
   mutable std::mutex mutex_;  // guards what follows
   std::optional<GuidanceFrame> frame_;
   std::vector<GuidancePlotPoint> plot_;
