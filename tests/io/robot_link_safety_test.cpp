@@ -106,7 +106,10 @@ TEST(RobotLinkSafety, ARobotThatStopsReadingEndsInFaultNeverInStopped) {
       lastSent = sent;
       lastChange = std::chrono::steady_clock::now();
     } else {
-      stuck = std::chrono::steady_clock::now() - lastChange > 10ms;
+      // No send for 150 ms: the worker is blocked in a send (which times out after 0.5 s). 10 ms was too short
+      // on a loaded machine: a worker merely not scheduled for 10 ms looked stuck, STOP then still fitted in
+      // the socket's buffer and the link (rightly) showed 'stopped' before its ACK timed out.
+      stuck = std::chrono::steady_clock::now() - lastChange > 150ms;
     }
   }
   (void)h.link->request(RobotAction::stop);  // refused if the fault came first: either way no STOP gets there
