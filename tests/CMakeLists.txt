@@ -2,8 +2,11 @@
 include(GoogleTest)
 
 # One GoogleTest executable per layer and speed class; every *_test.cpp of a folder goes in it.
+# SERIAL: the executable's tests run alone (RUN_SERIAL): the engine's slow tests keep a core busy for minutes,
+# which starves the real-time GUI and guidance tests beside them on two cores (ui.guide_step_test failed so once,
+# with three CPU burners also running).
 function(needlesteer_gtest name label)
-  cmake_parse_arguments(ARG "" "" "GLOBS;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "" "GLOBS;LIBS" ${ARGN})
   file(GLOB _srcs CONFIGURE_DEPENDS ${ARG_GLOBS})
   if(NOT _srcs)
     return()
@@ -12,12 +15,16 @@ function(needlesteer_gtest name label)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main needlesteer_warnings)
   target_compile_definitions(${name} PRIVATE NEEDLESTEER_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     NEEDLESTEER_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set(_serial "")
+  if(ARG_SERIAL)
+    set(_serial RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS ${label} ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+    PROPERTIES LABELS ${label} ENVIRONMENT "OPENBLAS_NUM_THREADS=1" ${_serial})
 endfunction()
 
 needlesteer_gtest(needlesteer_engine_tests unit GLOBS engine/*_test.cpp LIBS needlesteer_engine)
-needlesteer_gtest(needlesteer_engine_slow_tests slow GLOBS engine/*_slowtest.cpp LIBS needlesteer_engine)
+needlesteer_gtest(needlesteer_engine_slow_tests slow SERIAL GLOBS engine/*_slowtest.cpp LIBS needlesteer_engine)
 
 if(NOT NEEDLESTEER_ENGINE_ONLY)
   needlesteer_gtest(needlesteer_io_tests unit GLOBS io/*_test.cpp LIBS needlesteer_io)
