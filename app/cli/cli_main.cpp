@@ -68,7 +68,15 @@ int main(int argc, char** argv) {
     }
     nc::ParsedArgs parsed;
     if (auto error = parser.parse(rest, parsed)) return usageError(c.name + ": " + *error, "help " + c.name);
-    return c.run(parsed);
+    // Any exception that escaped a command is a failure with a message (exit 1), never an abort.
+    try {
+      return c.run(parsed);
+    } catch (const std::exception& e) {
+      std::cerr << "needlesteer-cli: " << c.name << ": internal error: " << e.what() << '\n';
+    } catch (...) {
+      std::cerr << "needlesteer-cli: " << c.name << ": internal error (unknown exception)\n";
+    }
+    return nc::kExitFailure;
   }
   return usageError("unknown command '" + name + "'", "--help");
 }

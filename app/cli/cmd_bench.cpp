@@ -125,7 +125,7 @@ int runScenarioBench(const ParsedArgs& args) {
                       {"markers", loaded->fromCase->markers},
                       {"supports", loaded->fromCase->supports}};
     }
-    std::cout << out.dump(2) << '\n';
+    std::cout << jsonText(out, 2) << '\n';
   } else {
     if (loaded->fromCase) {
       std::printf("closed loop, case %s (%d tetrahedra on %d nodes, %d markers), up to %d commands\n",
@@ -255,7 +255,7 @@ Command benchCommand() {
         std::printf("  convergence costs %.2f times the one-step scheme's median step\n", cost);
       }
     }
-    if (args.has("json")) std::cout << out.dump(2) << '\n';
+    if (args.has("json")) std::cout << jsonText(out, 2) << '\n';
     return kExitOk;
   };
   return c;

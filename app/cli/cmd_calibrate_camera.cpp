@@ -110,7 +110,7 @@ Command calibrateCameraCommand() {
       j["images_used"] = result->used;
       j["images_rejected"] = result->rejected;
       j["view_rms_px"] = result->viewErrors;
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
       return kExitOk;
     }
     std::cout << std::setprecision(6) << "calibrated from " << result->used.size() << " of " << images.size()

@@ -44,7 +44,7 @@ Command demoCommand() {
     j["commands_per_second"] = r->commandsPerSecond;
     j["tissue_solver"] = args.has("exact") ? "exact" : "warped";
     if (json) {
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
     } else {
       std::printf("status: %s after %d commands (%.0f commands per second)\n", r->status.c_str(), r->commands,
                   r->commandsPerSecond);

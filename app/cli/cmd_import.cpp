@@ -32,7 +32,7 @@ int fail(const std::string& message, bool json, const std::vector<io::DicomSerie
     j["error"] = message;
     j["series"] = nlohmann::json::array();
     for (const auto& s : series) j["series"].push_back(seriesJson(s));
-    std::cout << j.dump(2) << '\n';
+    std::cout << jsonText(j, 2) << '\n';
   }
   return kExitFailure;
 }
@@ -93,7 +93,7 @@ Command importCommand() {
     j["series"] = nlohmann::json::array();
     for (const auto& s : r.seriesFound) j["series"].push_back(seriesJson(s));
     if (json) {
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
       return kExitOk;
     }
     std::cout << path << " (" << r.format << (v.modality.empty() ? "" : ", " + v.modality) << ")\n"

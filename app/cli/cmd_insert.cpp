@@ -161,7 +161,7 @@ Command insertCommand() {
         std::cerr << "needlesteer-cli: insert: cannot write into '" << *out << "'\n";
         return kExitFailure;
       }
-      rep << m.dump(2) << '\n';
+      rep << jsonText(m, 2) << '\n';
       if (!writeTimeSeries(*r, std::filesystem::path(*out) / "timeseries.csv")) {
         std::cerr << "needlesteer-cli: insert: cannot write timeseries.csv into '" << *out << "'\n";
         return kExitFailure;
@@ -176,7 +176,7 @@ Command insertCommand() {
       }
     }
     if (args.has("json")) {
-      std::cout << m.dump(2) << '\n';
+      std::cout << jsonText(m, 2) << '\n';
     } else {
       if (loaded->fromCase) {
         const auto& k = *loaded->fromCase;

@@ -157,7 +157,7 @@ Command meshCommand() {
         hj["trajectory"].push_back({{"tet", e.tet}, {"nodes", e.nodes}, {"weights", e.weights}});
       }
       std::ofstream f(hand);
-      f << hj.dump(1) << '\n';
+      f << jsonText(hj, 1) << '\n';
       if (!f) return commandFailure("mesh", "cannot write '" + hand + "'");
     }
     const io::MeshQuality q = io::meshQuality(mesh);
@@ -176,7 +176,7 @@ Command meshCommand() {
     j["timings_s"] = {{"import", tImport}, {"segment", tSegment}, {"tetrahedra", tTets}, {"surface", tSurface}};
     j["warnings"] = warnings;
     if (args.has("json")) {
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
     } else {
       std::cout << "Meshed " << path << " (" << j["mesher"].get<std::string>()
                 << (fromLabels ? ", from the label image" : ", segmented") << "):\n"

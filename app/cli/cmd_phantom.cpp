@@ -183,7 +183,7 @@ Command phantomCommand() {
     j["marker_grid"] = {t.markerColumns, t.markerRows};
     j["obstacle"] = phantom.truth.obstacle.has_value();
     if (args.has("json")) {
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
     } else {
       std::cout << "Demo phantom (seed " << options.seed << "): " << v.size[0] << " × " << v.size[1] << " × "
                 << v.size[2] << " voxels of " << v.spacing[0] << " mm, values " << lo << " … " << hi

@@ -181,7 +181,7 @@ Command planCommand() {
     if (std::isfinite(metrics.minClearanceMm)) j["trajectory"]["min_clearance_mm"] = metrics.minClearanceMm;
     j["warnings"] = warnings;
     if (args.has("json")) {
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
     } else {
       std::cout << "Planned " << path << " into " << *out << " (case '" << planned.name << "', "
                 << j["mesher"].get<std::string>() << " mesher):\n"

@@ -54,7 +54,7 @@ Command replayCommand() {
       j["status"] = s.status;
       j["dropped"] = s.dropped;
       j["csv"] = csvFiles;
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
       return kExitOk;
     }
     std::cout << path << " (recording schema " << s.schemaVersion << ", started " << s.startedUtc << ")\n"

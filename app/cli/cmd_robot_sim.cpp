@@ -133,7 +133,7 @@ Command robotSimCommand() {
         j["plant_failures"] = s.plantFailures();
         if (!s.plantError().empty()) j["plant_error"] = s.plantError();
       }
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
     } else {
       std::cout << "robot-sim: stopped after " << elapsed() << " s: " << s.posesSent() << " poses sent, "
                 << s.targetsReceived() << " targets and " << s.commands().size() << " commands received, "

@@ -73,7 +73,7 @@ Command segmentCommand() {
     nlohmann::json geometry = geometryJson(*seg, path);
     {
       std::ofstream f(geometryPath);
-      f << geometry.dump(2) << '\n';
+      f << jsonText(geometry, 2) << '\n';
       if (!f) return commandFailure("segment", "cannot write '" + geometryPath + "'");
     }
     if (args.has("json")) {
@@ -89,7 +89,7 @@ Command segmentCommand() {
                      {"marker", seg->labels.count(io::kLabelMarker)},
                      {"obstacle", seg->labels.count(io::kLabelObstacle)}};
       j["warnings"] = seg->warnings;
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
     } else {
       std::cout << "Segmented " << path << ":\n"
                 << "  foam        " << seg->foam.volume << " mm³\n"

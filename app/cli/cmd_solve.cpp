@@ -146,7 +146,7 @@ int runSolve(const ParsedArgs& args) {
       timings[phaseNames[p]] = {{"median", s.median}, {"max", s.max}};
     }
     j["timings_ms"] = timings;
-    std::cout << j.dump(2) << '\n';
+    std::cout << jsonText(j, 2) << '\n';
     return kExitOk;
   }
 

@@ -172,13 +172,13 @@ Command sweepCommand() {
       j["plot"] = nullptr;
     }
     std::ofstream js(std::filesystem::path(*out) / "sweep.json");
-    js << j.dump(2) << '\n';
+    js << jsonText(j, 2) << '\n';
     if (!csv || !js) {
       std::cerr << "needlesteer-cli: sweep: cannot write sweep.csv / sweep.json into '" << *out << "'\n";
       return kExitFailure;
     }
     if (args.has("json")) {
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
     } else {
       std::printf("scenario %s, controller %s (%zu runs, %zu in parallel)\n", base->name.c_str(), param->c_str(),
                   runs.size(), nThreads);

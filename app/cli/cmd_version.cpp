@@ -18,7 +18,7 @@ Command versionCommand() {
       nlohmann::json j;
       j["needlesteer"] = std::string(engine::version());
       for (const auto& lib : libs) j["libraries"][lib.name] = lib.version;
-      std::cout << j.dump(2) << '\n';
+      std::cout << jsonText(j, 2) << '\n';
     } else {
       std::cout << "needlesteer-cli " << engine::version() << '\n';
       for (const auto& lib : libs) std::cout << "  " << lib.name << ' ' << lib.version << '\n';

@@ -31,6 +31,13 @@ struct Command {
 // (with a pointer to the command's help; returns kExitUsage) or a failure (returns kExitFailure).
 int usageError(const std::string& command, const std::string& message);
 int commandFailure(const std::string& command, const std::string& message);
+
+// A JSON document as text, with any byte that is not UTF-8 (a name given on the command line, a file's text)
+// replaced by U+FFFD: nlohmann's dump() throws on those, which aborted the program and lost its output.
+template <class Json>
+std::string jsonText(const Json& j, int indent = 2) {
+  return j.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
 // The whole of `text` as an integer in [lo, hi], or none.
 std::optional<int> integerIn(const std::string& text, int lo, int hi);
 

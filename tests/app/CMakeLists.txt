@@ -14,6 +14,12 @@ endfunction()
 add_test(NAME cli.harness COMMAND ${CMAKE_COMMAND} -DHERE=${CMAKE_CURRENT_SOURCE_DIR}
   -DDIR=${CMAKE_CURRENT_BINARY_DIR}/cli_harness -P ${CMAKE_CURRENT_SOURCE_DIR}/check_harness.cmake)
 set_tests_properties(cli.harness PROPERTIES LABELS unit)
+# Issue 18: a name that is not UTF-8 (byte 0xFF from the shell) aborted `--json` (nlohmann type_error 316) and lost
+# the run's output; it is written as U+FFFD and the command exits 0 (checked by "&& echo EXIT_OK").
+add_test(NAME cli.insert.non_utf8_name COMMAND sh -c
+  "'$<TARGET_FILE:needlesteer-cli>' insert --scenario paper --set \"name=$(printf '\\377')\" --set max_commands=3 --json && echo EXIT_OK")
+set_tests_properties(cli.insert.non_utf8_name PROPERTIES LABELS unit ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
+  PASS_REGULAR_EXPRESSION "\"scenario\": \"�\".*EXIT_OK")
 add_test(NAME cli.version COMMAND ${_cli_run} --version)
 set_tests_properties(cli.version PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "^needlesteer-cli ${PROJECT_VERSION}\n$")
