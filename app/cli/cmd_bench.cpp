@@ -199,17 +199,12 @@ Command benchCommand() {
     }
     int newton = 1;
     if (auto n = args.value("newton")) {
-      try {
-        std::size_t used = 0;
-        newton = std::stoi(*n, &used);
-        if (used != n->size()) newton = 0;
-      } catch (const std::exception&) {
-        newton = 0;
-      }
-      if (newton < 2) {
+      const auto parsed = integerIn(*n, 2, 1000000);
+      if (!parsed) {
         std::cerr << "needlesteer-cli bench: --newton must be an integer >= 2, got '" << *n << "'\n";
         return kExitUsage;
       }
+      newton = *parsed;
     }
     std::vector<engine::TissueSolverMode> modes;
     if (mode == "exact" || mode == "both") modes.push_back(engine::TissueSolverMode::exact);

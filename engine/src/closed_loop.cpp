@@ -1,7 +1,9 @@
 #include "needlesteer/engine/closed_loop.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <sstream>
+#include <utility>
 
 #include "closed_loop_detail.hpp"
 #include "needlesteer/engine/paper_scene.hpp"
@@ -12,6 +14,19 @@ namespace {
 
 Error badValue(const std::string& key, const std::string& value, const std::string& why) {
   return makeError("scenario key '" + key + "': " + why + ", got '" + value + "'");
+}
+
+// A key whose value is one of a few names: sets `out` to the named one, or names what it must be.
+template <class T>
+Status choose(const std::string& key, const std::string& value, T& out,
+              std::initializer_list<std::pair<const char*, T>> choices, const char* mustBe) {
+  for (const auto& [name, v] : choices) {
+    if (value == name) {
+      out = v;
+      return {};
+    }
+  }
+  return badValue(key, value, mustBe);
 }
 
 Result<std::vector<double>> parseNumbers(const std::string& key, const std::string& value, char sep) {
@@ -83,12 +98,9 @@ Scenario paperScenario() {
 }
 
 Status applyOverride(ModelParameters& m, const std::string& key, const std::string& value) {
-  if (key == "solver.tissue") {
-    if (value == "warped") m.solver = TissueSolverMode::warped;
-    else if (value == "exact") m.solver = TissueSolverMode::exact;
-    else return badValue(key, value, "must be exact or warped");
-    return {};
-  }
+  if (key == "solver.tissue")
+    return choose(key, value, m.solver, {{"warped", TissueSolverMode::warped}, {"exact", TissueSolverMode::exact}},
+                  "must be exact or warped");
   if (key == "tissue.cells") {
     auto v = parseNumbers(key, value, ',');
     if (!v) return makeError(v.error());
@@ -100,12 +112,9 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     }
     return {};
   }
-  if (key == "markers.hold") {
-    if (value == "1" || value == "true") m.holdMarkers = true;
-    else if (value == "0" || value == "false") m.holdMarkers = false;
-    else return badValue(key, value, "must be true or false");
-    return {};
-  }
+  if (key == "markers.hold")
+    return choose(key, value, m.holdMarkers, {{"1", true}, {"true", true}, {"0", false}, {"false", false}},
+                  "must be true or false");
   if (key == "markers.latency") {
     auto v = parseInt(key, value, 0);
     if (!v) return makeError(v.error());
@@ -126,12 +135,8 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     m.stepLength = *v;
     return {};
   }
-  if (key == "contact.normal") {
-    if (value == "facet") m.smoothContactNormal = false;
-    else if (value == "smooth") m.smoothContactNormal = true;
-    else return badValue(key, value, "must be facet or smooth");
-    return {};
-  }
+  if (key == "contact.normal")
+    return choose(key, value, m.smoothContactNormal, {{"facet", false}, {"smooth", true}}, "must be facet or smooth");
   if (key == "solver.fast_step_limit") {
     auto v = parseNumber(key, value);
     if (!v) return makeError(v.error());
@@ -139,30 +144,22 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     m.fastStepLimit = *v;
     return {};
   }
-  if (key == "axial_law") {
-    if (value == "paper") m.axialLaw = InsertionParameters::AxialLaw::paper;
-    else if (value == "coulomb") m.axialLaw = InsertionParameters::AxialLaw::coulomb;
-    else return badValue(key, value, "must be paper or coulomb");
-    return {};
-  }
+  if (key == "axial_law")
+    return choose(key, value, m.axialLaw,
+                  {{"paper", InsertionParameters::AxialLaw::paper}, {"coulomb", InsertionParameters::AxialLaw::coulomb}},
+                  "must be paper or coulomb");
   if (key == "solver.newton_iterations") {
     auto v = parseInt(key, value, 1);
     if (!v) return makeError(v.error());
     m.newtonIterations = *v;
     return {};
   }
-  if (key == "solver.needle_tangent") {
-    if (value == "material") m.needleTangent = BeamTangent::material;
-    else if (value == "full") m.needleTangent = BeamTangent::full;
-    else return badValue(key, value, "must be material or full");
-    return {};
-  }
-  if (key == "solver.tissue_tangent") {
-    if (value == "material") m.tissueTangent = TissueTangent::material;
-    else if (value == "full") m.tissueTangent = TissueTangent::full;
-    else return badValue(key, value, "must be material or full");
-    return {};
-  }
+  if (key == "solver.needle_tangent")
+    return choose(key, value, m.needleTangent, {{"material", BeamTangent::material}, {"full", BeamTangent::full}},
+                  "must be material or full");
+  if (key == "solver.tissue_tangent")
+    return choose(key, value, m.tissueTangent, {{"material", TissueTangent::material}, {"full", TissueTangent::full}},
+                  "must be material or full");
   if (key == "solver.newton_tolerance") {
     auto v = parseNumber(key, value);
     if (!v) return makeError(v.error());

@@ -10,12 +10,6 @@ namespace {
 using Mat7x12 = Eigen::Matrix<double, 7, 12>;
 using Mat3x12 = Eigen::Matrix<double, 3, 12>;
 
-Mat3 skew(const Vec3& v) {
-  Mat3 s;
-  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return s;
-}
-
 // Unit quaternion of the rotation vector θ; the small-angle branch keeps it finite at θ = 0.
 Quat expMap(const Vec3& theta) {
   const double a = theta.norm();

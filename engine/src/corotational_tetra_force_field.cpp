@@ -294,11 +294,6 @@ Mat12 CorotationalTetraForceField::fullTangent(int e) const {
   }
   const Mat3 spinInv = spin.inverse();
   const Mat3 sigma = stressOfStretch(el, s);  // local (co-rotated) stress at the stretch
-  const auto skew = [](const Vec3& w) {
-    Mat3 m;
-    m << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
-    return m;
-  };
   // Column (b, i): δF = e_i g_bᵀ, Y = Rᵀ δF = (Rᵀ e_i) g_bᵀ, skew(Y) = ½ [g_b × Rᵀ e_i]×.
   for (int b = 0; b < 4; ++b) {
     const Vec3 gb = el.grad.col(b);

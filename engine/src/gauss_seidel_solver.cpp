@@ -511,7 +511,7 @@ Result<SolveReport> GaussSeidelSolver::solve(const Eigen::VectorXd& deltaFree, E
     if (!solveBoxed(deltaFree, lambda)) {
       lambda.setZero(n);
       direct_ = false;  // for this W: the sweeps
-    } else if (hysteresisForce_ > 0 || hysteresisSlip_ > 0) {
+    } else if (reduced_.boxed.hasHysteresis()) {
       delta_ = deltaFree;
       delta_.noalias() += W_ * lambda;
       SolveReport exact;

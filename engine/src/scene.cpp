@@ -65,8 +65,7 @@ Result<Scene> Scene::create(SceneDescription d) {
   s.tissue_ = std::make_unique<TissueSystem>(std::move(*tissue));
   s.needle_ = std::make_unique<NeedleSystem>(std::move(*needle));
   s.needle_->setRegularisation(d.needleRegularisation);
-  s.needle_->setTangent(d.needleTangent);
-  s.tissue_->setTangent(d.tissueTangent);
+  s.setTangents(d.needleTangent, d.tissueTangent);
   s.setNewtonSettings(d.newton);
   s.insertion_ = std::make_unique<NeedleInsertion>(d.mesh.tets, d.mesh.surfaceTriangles(), d.insertion,
                                                  d.mesh.restPositions());

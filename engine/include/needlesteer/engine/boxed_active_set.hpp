@@ -31,6 +31,7 @@ class BoxedActiveSet {
     hysteresisForce_ = force;
     hysteresisSlip_ = slip;
   }
+  bool hasHysteresis() const { return hysteresisForce_ > 0 || hysteresisSlip_ > 0; }
   // λ is in/out: a warm start of the right size chooses the first guess (else all stick). False when
   // the iterations did not settle or S restricted to the free rows is not clearly positive definite;
   // λ is then unspecified.

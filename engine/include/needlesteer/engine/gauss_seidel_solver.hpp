@@ -88,11 +88,7 @@ class GaussSeidelSolver {
   bool prepared() const { return prepared_; }
   // BoxedActiveSet::setHysteresis for the exact path of the shaft's friction (kept across prepare()). With a
   // hysteresis, that path's answer is final: no verifying sweep, which would apply the exact law again.
-  void setFrictionHysteresis(double force, double slip) {
-    hysteresisForce_ = force;
-    hysteresisSlip_ = slip;
-    reduced_.boxed.setHysteresis(force, slip);
-  }
+  void setFrictionHysteresis(double force, double slip) { reduced_.boxed.setHysteresis(force, slip); }
   int rows() const { return static_cast<int>(W_.rows()); }
   const std::vector<ConstraintBlock>& blocks() const { return blocks_; }
   // The W actually solved: symmetrised and regularised.
@@ -163,7 +159,6 @@ class GaussSeidelSolver {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;  // of the fixed-point system, on the direct path
   Eigen::VectorXd rhs_;
   bool direct_ = false;
-  double hysteresisForce_ = 0.0, hysteresisSlip_ = 0.0;
   Reduced reduced_;
   Eigen::VectorXd delta_;
   bool prepared_ = false;

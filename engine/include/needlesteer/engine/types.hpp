@@ -14,4 +14,11 @@ using MatX = Eigen::MatrixXd;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 
+// [v]×: the cross-product matrix, [v]× u = v × u.
+inline Mat3 skew(const Vec3& v) {
+  Mat3 s;
+  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return s;
+}
+
 }  // namespace needlesteer::engine
