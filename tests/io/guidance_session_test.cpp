@@ -52,6 +52,14 @@ std::vector<engine::Pose> robotPoses(const RecordingSamples& all) {
   return seen;
 }
 
+// Why a wait on a session ended: its state and reason, the link's state and the robot's phase.
+std::string why(GuidanceSession& s, SimulatedRobotLink& robot) {
+  const char* states[] = {"running", "paused", "finished"};
+  return std::string("session ") + states[static_cast<int>(s.state())] + " (" + s.reason() + "), link " +
+         std::string(robotStateName(robot.state())) + ", robot " + robot.robot().phase() + ", targets " +
+         std::to_string(robot.robot().targetsReceived());
+}
+
 // The simulated robot, starting where the plant's needle base is (the robot frame is the plant's).
 engine::Result<std::unique_ptr<SimulatedRobotLink>> robotAtTheNeedleBase(const engine::Scenario& scenario) {
   RobotSimOptions sim;
@@ -162,7 +170,7 @@ TEST(GuidanceSession, EmergencyStopStopsTheRobotAndTheSession) {
   o.robot = &link;
   auto s = GuidanceSession::start(o);
   ASSERT_TRUE(s) << s.error();
-  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 10; }, 60s));
+  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 10; }, 60s)) << why(**s, **robot);
   (*s)->emergencyStop();
   ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().phase() == "EMERGENCY"; }, 2000ms));
   ASSERT_TRUE((*s)->wait(30s));
@@ -183,7 +191,7 @@ TEST(GuidanceSession, ARobotFaultStopsTheSession) {
   o.robot = &link;
   auto s = GuidanceSession::start(o);
   ASSERT_TRUE(s) << s.error();
-  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 5; }, 60s));
+  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 5; }, 60s)) << why(**s, **robot);
   (*robot)->robot().dropClient();
   ASSERT_TRUE(test::reachState(link, RobotState::fault));
   ASSERT_TRUE((*s)->wait(30s));
@@ -249,7 +257,7 @@ TEST(GuidanceSession, ARobotPausedFromItsPanelPausesTheSession) {
   o.robot = &link;
   auto s = GuidanceSession::start(o);
   ASSERT_TRUE(s) << s.error();
-  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 5; }, 60s));
+  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 5; }, 60s)) << why(**s, **robot);
   ASSERT_TRUE(link.request(RobotAction::pause));
   ASSERT_TRUE(test::waitFor([&] { return (*s)->state() == GuidanceState::paused; }, 5s));
   EXPECT_EQ((*s)->reason(), "the robot was paused");
@@ -283,7 +291,7 @@ TEST(GuidanceSession, AnErrorInsideTheLoopStopsTheRobot) {
   ASSERT_TRUE(s) << s.error();
   ASSERT_TRUE((*s)->wait(60s));
   ASSERT_TRUE((*s)->result().has_value());
-  EXPECT_FALSE((*s)->result()->ok());
+  ASSERT_FALSE((*s)->result()->ok()) << why(**s, **robot);
   EXPECT_NE((*s)->result()->error().find("tracker driver failed"), std::string::npos) << (*s)->result()->error();
   EXPECT_TRUE(test::reachState(link, RobotState::stopped));
   EXPECT_EQ((*robot)->robot().phase(), "STOPPED");
@@ -430,7 +438,7 @@ TEST(GuidanceSession, ARobotMovedDuringAPauseGetsNoFurtherTarget) {
   o.robot = &link;
   auto s = GuidanceSession::start(o);
   ASSERT_TRUE(s) << s.error();
-  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 5; }, 60s));
+  ASSERT_TRUE(test::waitFor([&] { return (*robot)->robot().targetsReceived() >= 5; }, 60s)) << why(**s, **robot);
   (*s)->pause();
   ASSERT_TRUE(test::waitFor([&] { return (*s)->state() == GuidanceState::paused; }, 5s));
   std::this_thread::sleep_for(200ms);  // a command under way when the pause came is sent still
@@ -555,7 +563,7 @@ TEST(GuidanceSession, ARealFoamSessionWaitsForASlowRobot) {
   RecordingSamples recorded;
   ASSERT_NO_FATAL_FAILURE(readRecording(o.recordingPath, recorded));
   const std::vector<engine::Pose> seen = robotPoses(recorded);
-  ASSERT_EQ(seen.size(), 200u);
+  ASSERT_EQ(seen.size(), 200u) << why(**s, **robot);
   ASSERT_EQ(recorded.commands.size(), 200u);  // re-sent targets are not recorded again
   double worst = 0;
   for (std::size_t i = 1; i < seen.size(); ++i) {

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <charconv>
 
+#include "needlesteer/engine/thread_role.hpp"
+#include "pose_watchdog.hpp"
+
 namespace needlesteer::io {
 
 namespace {
@@ -35,7 +38,11 @@ engine::Pose asOnTheWire(const engine::Pose& p) {
 
 engine::Result<std::unique_ptr<IgtlRobotLink>> IgtlRobotLink::create(const RobotLinkConfig& config) {
   if (auto s = validate(config); !s) return engine::Error{s.error()};
+  // The pose path must not wait on the kernel's reclaim (engine/thread_role.hpp); a refusal is the
+  // guidance session's to report.
+  (void)engine::lockProcessMemory();
   std::unique_ptr<IgtlRobotLink> link(new IgtlRobotLink(config));
+  link->watchdog_ = std::make_unique<PoseWatchdog>(config.watchdogTimeout, config.pollPeriod);
   link->worker_ = std::thread([p = link.get()] { p->run(); });
   return link;
 }
@@ -181,6 +188,7 @@ bool IgtlRobotLink::sendCommand(RobotAction a, const std::string& command, bool 
 }
 
 void IgtlRobotLink::run() {
+  engine::setThreadRole(engine::ThreadRole::io, "ns-robot-link");
   while (!quit_) {
     std::deque<Request> work;
     {
@@ -205,8 +213,8 @@ void IgtlRobotLink::run() {
       // Wake up at the watchdog's deadline rather than up to a poll period after it.
       double wait = config_.pollPeriod;
       if (robotMayMove(state_.load())) {
-        const double left = config_.watchdogTimeout - lastPoseAge(steadySeconds()) + 1e-4;
-        wait = std::clamp(left, 0.0, config_.pollPeriod);
+        const double now = steadySeconds();
+        wait = watchdog_->wait(now, lastPoseAge(now));
       }
       const auto messages = channel_->receive(wait);
       for (std::string& why : channel_->takeRejections()) {
@@ -505,10 +513,12 @@ void IgtlRobotLink::checkTimers() {
   const RobotState s = state_.load();
   if (robotMayMove(s)) {
     const double age = lastPoseAge(now);
-    if (age > config_.watchdogTimeout) {
-      fault("watchdog: no robot pose for " + std::to_string(static_cast<int>(age * 1e3)) + " ms", age);
+    if (std::optional<std::string> why = watchdog_->check(now, age, true)) {
+      fault(*why, age);
       return;
     }
+  } else {
+    (void)watchdog_->check(now, 0, false);  // keeps its record of this worker's stalls
   }
   for (const auto& [id, p] : pending_) {
     if (now - p.sentAt > config_.ackTimeout) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "needlesteer/io/devices/robot_link.hpp"
+#include "needlesteer/engine/thread_role.hpp"
 #include "robot_sim_plant.hpp"
 
 namespace needlesteer::io {
@@ -89,6 +90,7 @@ engine::Result<std::unique_ptr<RobotSimServer>> RobotSimServer::start(const Robo
   }
   auto listener = IgtlListener::listen(o.port, true);
   if (!listener) return engine::Error{"robot-sim: " + listener.error()};
+  (void)engine::lockProcessMemory();  // its pose stream must not wait on the kernel's reclaim (thread_role.hpp)
   std::unique_ptr<RobotSimServer> server(new RobotSimServer(o, std::move(listener).value(), std::move(plant)));
   // An exception (e.g. out of memory in a plant step) must not end the process that hosts the sim: the
   // robot faults and stops instead.
@@ -184,6 +186,7 @@ void RobotSimServer::release() {
 }
 
 void RobotSimServer::run() {
+  engine::setThreadRole(engine::ThreadRole::io, "ns-sim-robot");
   std::vector<Client> clients;
   const double period = 1.0 / options_.rate;
   double next = steadySeconds();
@@ -255,6 +258,7 @@ void RobotSimServer::run() {
 }
 
 void RobotSimServer::runPlant() {
+  engine::setThreadRole(engine::ThreadRole::compute, "ns-sim-plant");
   const double period = 1.0 / options_.rate;
   double next = steadySeconds();
   int failedInRow = 0;

@@ -1,5 +1,7 @@
 #include "needlesteer/io/devices/tracker_receiver.hpp"
 
+#include "needlesteer/engine/thread_role.hpp"
+
 #include <cctype>
 #include <limits>
 
@@ -34,6 +36,7 @@ TrackerReceiver::~TrackerReceiver() {
 }
 
 void TrackerReceiver::run() {
+  engine::setThreadRole(engine::ThreadRole::io, "ns-tracker");
   std::unique_ptr<IgtlChannel> channel;
   double nextAttempt = 0;
   while (!quit_) {

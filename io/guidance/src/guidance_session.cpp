@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "needlesteer/engine/thread_role.hpp"
 #include "needlesteer/io/recording/recording_writer.hpp"
 #include "needlesteer/io/devices/robot_state.hpp"
 #include "needlesteer/io/files/scenario_file.hpp"
@@ -38,6 +39,7 @@ engine::Result<std::unique_ptr<GuidanceSession>> GuidanceSession::start(Guidance
   if (options.robot) options.scenario.loop = engine::LoopMode::threaded;
   if (options.externalMarkers && !options.robot)
     return engine::makeError("guidance: a real foam (external markers) needs a robot to move the needle");
+  const std::string unlocked = engine::lockProcessMemory();  // before the threads of the pose path start
   std::unique_ptr<GuidanceSession> s(new GuidanceSession(std::move(options)));
   // The views' mesh: the plant's, or with a real foam the controller's model (registered on it).
   const bool real = static_cast<bool>(s->options_.externalMarkers);
@@ -54,6 +56,7 @@ engine::Result<std::unique_ptr<GuidanceSession>> GuidanceSession::start(Guidance
   }
   s->started_ = Clock::now();
   s->event("status", "progressing");
+  if (!unlocked.empty()) s->event("warning", unlocked);
   s->worker_ = std::thread([p = s.get()] { p->run(); });
   return s;
 }
@@ -481,6 +484,7 @@ void GuidanceSession::onPlant(const engine::ClosedLoopSample& s, const engine::S
 }
 
 void GuidanceSession::run() {
+  engine::setThreadRole(engine::ThreadRole::compute, "ns-guidance");
   // The link's events go into the incident record while the session runs (faults, STATUS, ACKs,
   // clamped targets, rejected messages), beside the robot panel's log.
   if (options_.robot) {

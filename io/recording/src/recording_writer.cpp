@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "needlesteer/engine/version.hpp"
+#include "needlesteer/engine/thread_role.hpp"
 #include "needlesteer/io/common/library_versions.hpp"
 #include "recording_sqlite.hpp"
 
@@ -301,6 +302,7 @@ void RecordingWriter::add(VideoFrameSample sample) {
 }
 
 void RecordingWriter::run() {
+  engine::setThreadRole(engine::ThreadRole::background, "ns-recorder");
   std::unique_lock lock(mutex_);
   // Commits start every interval from the start of the previous one, not from its end, so a slow
   // batch does not push every later commit back.

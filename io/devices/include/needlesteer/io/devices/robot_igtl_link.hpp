@@ -20,6 +20,8 @@
 
 namespace needlesteer::io {
 
+class PoseWatchdog;
+
 class IgtlRobotLink final : public RobotLink {
  public:
   static engine::Result<std::unique_ptr<IgtlRobotLink>> create(const RobotLinkConfig& config);
@@ -93,6 +95,7 @@ class IgtlRobotLink final : public RobotLink {
   std::uint64_t poseSeq_ = 0;
   std::uint64_t poseSeqAtState_ = 0;
   double watchFrom_ = 0;        // steady clock: when the watched state began
+  std::unique_ptr<PoseWatchdog> watchdog_;  // src/pose_watchdog.hpp
   engine::Pose lastSent_;       // as the robot reads it (float32 mm)
   double lastSentStamp_ = 0;    // wire timestamp [s since 1970]
   double lastSentSteady_ = 0;   // steady clock at that send: the clamp's interval comes from here
