@@ -80,6 +80,11 @@ int runSolve(const ParsedArgs& args) {
       return kExitUsage;
     }
     steps = std::stoi(*s);
+    if (steps > nio::kMaxSceneSteps) {
+      std::cerr << "needlesteer-cli: solve: --steps must be at most " << nio::kMaxSceneSteps << ", got " << steps
+                << "\nTry 'needlesteer-cli help solve'.\n";
+      return kExitUsage;
+    }
   }
   auto scene = nio::createScene(*file);
   if (!scene) return commandFailure("solve", scene.error());

@@ -1,9 +1,12 @@
 #include "needlesteer/engine/closed_loop.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <initializer_list>
 #include <sstream>
 #include <utility>
+
+#include <unistd.h>
 
 #include "closed_loop_detail.hpp"
 #include "needlesteer/engine/paper_scene.hpp"
@@ -12,8 +15,22 @@ namespace needlesteer::engine {
 
 namespace {
 
+constexpr int kMaxCommands = 1000000;  // max_commands: about 3 hours at the paper's 94 commands a second
+constexpr int kMaxLatency = 1000;      // markers.latency [commands]: about 10 s
+// The paper's box of tissue.cells: peak memory of one simulation per hexahedral cell (6 tetrahedra),
+// measured with `insert` (GNU time's maximum RSS, both simulations the same size): 0.59 GB at
+// 40 × 20 × 10 cells, 5.97 GB at 80 × 40 × 20, so about 47 KB per cell and simulation at scale.
+constexpr double kBytesPerCell = 47e3;
+
+// A key or value as a message shows it: at most 80 bytes (a 50 MB key was echoed whole).
+std::string shown(const std::string& text) {
+  constexpr std::size_t kShown = 80;
+  if (text.size() <= kShown) return text;
+  return text.substr(0, kShown - 20) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
 Error badValue(const std::string& key, const std::string& value, const std::string& why) {
-  return makeError("scenario key '" + key + "': " + why + ", got '" + value + "'");
+  return makeError("scenario key '" + shown(key) + "': " + why + ", got '" + shown(value) + "'");
 }
 
 // A key whose value is one of a few names: sets `out` to the named one, or names what it must be.
@@ -55,16 +72,35 @@ Result<double> parseNumber(const std::string& key, const std::string& value) {
   return (*v)[0];
 }
 
-Result<int> parseInt(const std::string& key, const std::string& value, int lo) {
+// The machine's physical memory [bytes]; 0 when unknown.
+double physicalMemoryBytes() {
+#if defined(_SC_PHYS_PAGES) && defined(_SC_PAGESIZE)
+  const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGESIZE);
+  if (pages > 0 && size > 0) return static_cast<double>(pages) * static_cast<double>(size);
+#endif
+  return 0;
+}
+
+// An integer in [lo, hi]; the message states both.
+Result<int> parseInt(const std::string& key, const std::string& value, int lo, int hi) {
   auto v = parseNumber(key, value);
   if (!v) return makeError(v.error());
-  if (*v != std::floor(*v) || *v < lo || *v > 1e9) return badValue(key, value, "expected an integer >= " + std::to_string(lo));
+  if (*v != std::floor(*v) || *v < lo || *v > hi)
+    return badValue(key, value, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return static_cast<int>(*v);
 }
 
-Status positive(const std::string& key, const std::string& value, double v) {
-  if (!(v > 0)) return badValue(key, value, "must be > 0");
-  return {};
+// A number in (0, hi] (positive) or [0, hi] (zero allowed), with its unit in the message.
+Result<double> parseRange(const std::string& key, const std::string& value, bool zeroAllowed, double hi,
+                          const char* unit) {
+  auto v = parseNumber(key, value);
+  if (!v) return makeError(v.error());
+  if (!((zeroAllowed ? *v >= 0 : *v > 0) && *v <= hi)) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "must be in %s0, %g] %s", zeroAllowed ? "[" : "(", hi, unit);
+    return badValue(key, value, buf);
+  }
+  return *v;
 }
 
 // An error about a key without its prefix, named with it.
@@ -116,13 +152,13 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     return choose(key, value, m.holdMarkers, {{"1", true}, {"true", true}, {"0", false}, {"false", false}},
                   "must be true or false");
   if (key == "markers.latency") {
-    auto v = parseInt(key, value, 0);
+    auto v = parseInt(key, value, 0, kMaxLatency);
     if (!v) return makeError(v.error());
     m.markerLatency = *v;
     return {};
   }
   if (key == "markers.seed") {
-    auto v = parseInt(key, value, 0);
+    auto v = parseInt(key, value, 0, 1000000000);
     if (!v) return makeError(v.error());
     m.markerSeed = static_cast<unsigned>(*v);
     return {};
@@ -138,9 +174,8 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
   if (key == "contact.normal")
     return choose(key, value, m.smoothContactNormal, {{"facet", false}, {"smooth", true}}, "must be facet or smooth");
   if (key == "solver.fast_step_limit") {
-    auto v = parseNumber(key, value);
+    auto v = parseRange(key, value, true, 1.0, "m (0: off)");
     if (!v) return makeError(v.error());
-    if (!(*v >= 0)) return badValue(key, value, "must be >= 0 (m; 0: off)");
     m.fastStepLimit = *v;
     return {};
   }
@@ -149,7 +184,7 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
                   {{"paper", InsertionParameters::AxialLaw::paper}, {"coulomb", InsertionParameters::AxialLaw::coulomb}},
                   "must be paper or coulomb");
   if (key == "solver.newton_iterations") {
-    auto v = parseInt(key, value, 1);
+    auto v = parseInt(key, value, 1, 1000);
     if (!v) return makeError(v.error());
     m.newtonIterations = *v;
     return {};
@@ -161,16 +196,14 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     return choose(key, value, m.tissueTangent, {{"material", TissueTangent::material}, {"full", TissueTangent::full}},
                   "must be material or full");
   if (key == "solver.newton_tolerance") {
-    auto v = parseNumber(key, value);
+    auto v = parseRange(key, value, false, 1e-2, "m");
     if (!v) return makeError(v.error());
-    if (!(*v > 0)) return badValue(key, value, "must be > 0 (m)");
     m.newtonTolerance = *v;
     return {};
   }
   if (key == "solver.max_step_move") {
-    auto v = parseNumber(key, value);
+    auto v = parseRange(key, value, true, 1.0, "m (0: off)");
     if (!v) return makeError(v.error());
-    if (!(*v >= 0)) return badValue(key, value, "must be >= 0 (m; 0: off)");
     m.maxStepMove = *v;
     return {};
   }
@@ -180,15 +213,17 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
   else if (key == "d_n") target = &m.dN;
   else if (key == "needle.E") target = &m.needleE;
   else if (key == "markers.noise") target = &m.markerNoise;
-  if (!target) return makeError("unknown scenario key '" + key + "'");
+  if (!target) return makeError("unknown scenario key '" + shown(key) + "'");
   auto v = parseNumber(key, value);
   if (!v) return makeError(v.error());
   if (key == "tissue.nu" && !(*v > -1 && *v < 0.5)) return badValue(key, value, "must be in (-1, 0.5)");
   if (key == "mu_n" && !(*v >= 0 && *v <= 1)) return badValue(key, value, "must be in [0, 1]");
-  if (key == "markers.noise" && !(*v >= 0)) return badValue(key, value, "must be >= 0");
-  if (key == "tissue.E" || key == "d_n" || key == "needle.E") {
-    if (Status st = positive(key, value, *v); !st) return st;
-  }
+  // Ranges a user could mean, far beyond every material and set-up of the field (a soft foam is 1 kPa,
+  // steel 200 GPa, a tracker's noise 0.1 mm).
+  if (key == "markers.noise" && !(*v >= 0 && *v <= 0.01)) return badValue(key, value, "must be in [0, 0.01] m");
+  if (key == "tissue.E" && !(*v > 0 && *v <= 1e9)) return badValue(key, value, "must be in (0, 1e+09] Pa");
+  if (key == "needle.E" && !(*v > 0 && *v <= 1e12)) return badValue(key, value, "must be in (0, 1e+12] Pa");
+  if (key == "d_n" && !(*v > 0 && *v <= 1)) return badValue(key, value, "must be in (0, 1] m");
   *target = *v;
   return {};
 }
@@ -204,7 +239,7 @@ Status applyOverride(Scenario& s, const std::string& key, const std::string& val
       if (!(*v >= 0 && *v <= 1)) return badValue(key, value, "must be in [0, 1]");
       s.eta = *v;
     } else {
-      if (Status st = positive(key, value, *v); !st) return st;
+      if (!(*v > 0 && *v <= 1)) return badValue(key, value, "must be in (0, 1] m/s");
       s.maxSpeed = *v;
     }
     return {};
@@ -229,21 +264,19 @@ Status applyOverride(Scenario& s, const std::string& key, const std::string& val
     return {};
   }
   if (key == "loop.robot_ticks") {
-    auto v = parseInt(key, value, 1);
+    auto v = parseInt(key, value, 1, 100);
     if (!v) return makeError(v.error());
-    if (*v > 100) return badValue(key, value, "expected an integer in [1, 100]");
     s.robotTicks = *v;
     return {};
   }
   if (key == "loop.max_lead") {
-    auto v = parseInt(key, value, 1);
+    auto v = parseInt(key, value, 1, 10);
     if (!v) return makeError(v.error());
-    if (*v > 10) return badValue(key, value, "expected an integer in [1, 10]");
     s.maxLead = *v;
     return {};
   }
   if (key == "max_commands") {
-    auto v = parseInt(key, value, 1);
+    auto v = parseInt(key, value, 1, kMaxCommands);
     if (!v) return makeError(v.error());
     s.maxCommands = *v;
     return {};
@@ -293,7 +326,22 @@ Status applyOverride(Scenario& s, const std::string& key, const std::string& val
 
 Status validate(const Scenario& s) {
   if (s.trajectory.size() < 2) return makeError("scenario: the trajectory needs at least 2 points");
-  if (s.maxCommands < 1) return makeError("scenario: max_commands must be >= 1");
+  if (s.maxCommands < 1 || s.maxCommands > kMaxCommands)
+    return makeError("scenario: max_commands must be in [1, " + std::to_string(kMaxCommands) + "]");
+  // The paper's box is built from tissue.cells: its memory is estimated before anything is allocated.
+  const double physical = physicalMemoryBytes();
+  double needed = 0;
+  for (const ModelParameters* m : {&s.plant, &s.controller})
+    if (!m->geometry) needed += kBytesPerCell * m->cells[0] * m->cells[1] * m->cells[2];
+  if (physical > 0 && needed > 0.5 * physical) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "scenario: tissue.cells %d,%d,%d (plant) and %d,%d,%d (controller) need about %.1f GB "
+                  "(%.0f KB per cell and simulation), more than half of this machine's %.1f GB",
+                  s.plant.cells[0], s.plant.cells[1], s.plant.cells[2], s.controller.cells[0], s.controller.cells[1],
+                  s.controller.cells[2], needed / 1e9, kBytesPerCell / 1e3, physical / 1e9);
+    return makeError(buf);
+  }
   if (s.robotTicks < 1 || s.robotTicks > 100) return makeError("scenario: loop.robot_ticks must be in [1, 100]");
   if (s.maxLead < 1 || s.maxLead > 10) return makeError("scenario: loop.max_lead must be in [1, 10]");
   return {};

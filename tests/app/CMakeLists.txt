@@ -72,6 +72,10 @@ needlesteer_cli_exit_test(cli.solve.elastica_one_step 1 "solve;${_scenes}/elasti
 set_tests_properties(cli.solve.elastica_one_step PROPERTIES PASS_REGULAR_EXPRESSION
   "step 1 of 1: simulation step rolled back: the needle node [0-9]+ would move [0-9.]+ mm in one step \\(divergence\\); a large load or motion needs steps iterated to equilibrium \\(solver newton_iterations > 1\\)")
 needlesteer_cli_exit_test(cli.solve.bad_scene 1 "solve;${_scenes}/bad_negative.json")
+# Issue 18: --steps 2147483647 ran until killed; a scenario key given twice was kept silently.
+needlesteer_cli_exit_test(cli.solve.too_many_steps 2 "solve;${_scenes}/cantilever_needle.json;--steps;2000000")
+set_tests_properties(cli.solve.too_many_steps PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
+  "exit 2: needlesteer-cli: solve: --steps must be at most 1000000, got 2000000")
 set_tests_properties(cli.solve.bad_scene PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "exit 1: needlesteer-cli: solve: [^\n]*bad_negative.json: /needle/outer_diameter: must be > 0, got -1")
 foreach(_case "bad-option:solve;${_scenes}/cantilever_needle.json;--frobnicate"

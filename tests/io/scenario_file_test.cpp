@@ -191,14 +191,14 @@ TEST(ScenarioFile, WrongTypesAreNamed) {
 }
 
 TEST(ScenarioFile, OutOfRangeValuesAreNamed) {
-  expectError(R"({"plant": {"tissue": {"E": -1300}}})", {"plant.tissue.E", "> 0"});
-  expectError(R"({"controller": {"tissue": {"E": 0}}})", {"controller.tissue.E", "> 0"});
+  expectError(R"({"plant": {"tissue": {"E": -1300}}})", {"plant.tissue.E", "(0, 1e+09] Pa"});
+  expectError(R"({"controller": {"tissue": {"E": 0}}})", {"controller.tissue.E", "(0, 1e+09] Pa"});
   expectError(R"({"controller": {"tissue": {"nu": 0.5}}})", {"controller.tissue.nu", "0.5"});
   expectError(R"({"plant": {"tissue": {"nu": 0.7}}})", {"plant.tissue.nu"});
   expectError(R"({"model": {"mu_n": 1.5}})", {"mu_n", "[0, 1]"});
-  expectError(R"({"plant": {"d_n": 0}})", {"plant.d_n", "> 0"});
-  expectError(R"({"plant": {"needle": {"E": -2e11}}})", {"plant.needle.E", "> 0"});
-  expectError(R"({"plant": {"markers": {"noise": -1e-4}}})", {"plant.markers.noise", ">= 0"});
+  expectError(R"({"plant": {"d_n": 0}})", {"plant.d_n", "(0, 1] m"});
+  expectError(R"({"plant": {"needle": {"E": -2e11}}})", {"plant.needle.E", "(0, 1e+12] Pa"});
+  expectError(R"({"plant": {"markers": {"noise": -1e-4}}})", {"plant.markers.noise", "[0, 0.01] m"});
   expectError(R"({"max_commands": 0})", {"max_commands"});
 }
 
@@ -402,3 +402,51 @@ TEST(ScenarioFile, TheDocumentedExampleReadsTheSameAfterWriting) {
   EXPECT_EQ(r->trajectory[1], engine::Vec3(0.04, 0.0325, 0.005));
   expectSameScenario(roundTrip(*r), *r);
 }
+
+namespace needlesteer::io {
+namespace {
+
+// Issue 18's attacks on the scenario parser: each was accepted (or crashed) before.
+TEST(ScenarioFileLimits, AKeyGivenTwiceIsRefusedWithItsPath) {
+  auto r = parseScenarioJson(R"({"plant": {"tissue": {"E": 1000, "E": 2000}}})", "twice.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("twice.json: /plant/tissue/E: key given more than once"), std::string::npos) << r.error();
+  EXPECT_FALSE(parseScenarioJson(R"({"name": "a", "name": "b"})", "n.json").ok());
+}
+
+TEST(ScenarioFileLimits, ValuesNoSetUpCouldMeanAreRefusedWithTheRealLimit) {
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"controller": {"max_speed": 1e308}})", "'controller.max_speed': must be in (0, 1] m/s"},
+      {R"({"markers": {"noise": 1e300}})", "'markers.noise': must be in [0, 0.01] m"},
+      {R"({"markers": {"latency": 1000000000}})", "'markers.latency': expected an integer in [0, 1000]"},
+      {R"({"max_commands": 2147483646})", "'max_commands': expected an integer in [1, 1000000]"},
+      {R"({"model": {"tissue": {"E": 1e300}}})", "'tissue.E': must be in (0, 1e+09] Pa"},
+  };
+  for (const auto& [text, expected] : cases) {
+    auto r = parseScenarioJson(text, "limits.json");
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_NE(r.error().find(expected), std::string::npos) << text << ": " << r.error();
+  }
+  EXPECT_TRUE(parseScenarioJson(R"({"max_commands": 1000000, "markers": {"latency": 1000}})", "ok.json").ok());
+}
+
+TEST(ScenarioFileLimits, ABoxTooLargeForThisMachineIsRefusedBeforeAnythingIsAllocated) {
+  // Inside tissue.cells' range [1, 200]; 200 × 100 × 50 took bad_alloc (SIGABRT) here before. This box
+  // (8 million cells, 752 GB at the measured 47 KB per cell and simulation) is too large for any machine
+  // that runs these tests.
+  auto r = parseScenarioJson(R"({"tissue": {"cells": [200, 200, 200]}})", "cells.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("need about 752.0 GB"), std::string::npos) << r.error();
+  EXPECT_NE(r.error().find("more than half of this machine's"), std::string::npos) << r.error();
+}
+
+TEST(ScenarioFileLimits, AHugeKeyIsNotEchoedWhole) {
+  const std::string key(1000000, 'k');
+  auto r = parseScenarioJson("{\"" + key + "\": 1}", "key.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_LT(r.error().size(), 200u) << r.error().substr(0, 300);
+  EXPECT_NE(r.error().find("(1000000 bytes)"), std::string::npos) << r.error().substr(0, 300);
+}
+
+}  // namespace
+}  // namespace needlesteer::io

@@ -346,3 +346,20 @@ TEST(SceneFile, TheDocumentedExampleParses) {
   EXPECT_EQ(f->description.markers.size(), 3u);
   EXPECT_LT((f->robotPoseAt(80).position - ref->robotPoseAt(80).position).norm(), 1e-15);
 }
+
+namespace {
+
+// Issue 18: a step count of 2147483647 ran until killed; a 50 MB key was echoed whole into the error.
+TEST(SceneFileLimits, StepsBeyondTheLimitAndHugeKeysAreRefusedBriefly) {
+  auto f = nio::parseSceneJson(withBox(R"("steps": 2147483647,)"), "", "steps.json");
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().find("steps.json: /steps: at most 1000000 steps, got 2147483647"), std::string::npos) << f.error();
+  EXPECT_TRUE(nio::parseSceneJson(withBox(R"("steps": 1000000,)"), "", "ok.json").ok());
+  const std::string key(5000000, 'x');
+  auto k = nio::parseSceneJson(withBox("\"" + key + "\": 1,"), "", "key.json");
+  ASSERT_FALSE(k.ok());
+  EXPECT_LT(k.error().size(), 400u);
+  EXPECT_NE(k.error().find("... (5000000 bytes): unknown key"), std::string::npos) << k.error().substr(0, 400);
+}
+
+}  // namespace

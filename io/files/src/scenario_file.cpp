@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
+#include "json_duplicate_keys.hpp"
 #include "scenario_file_geometry.hpp"
 #include "scene_file_json.hpp"
 
@@ -237,7 +239,10 @@ engine::Result<json> parseJson(const std::string& text, const std::string& name)
   if (nestsTooDeep(text))
     return makeError(name + ": arrays and objects nest more than " + std::to_string(kMaxDepth) + " levels deep");
   try {
-    return json::parse(text);
+    DuplicateKeyCheck duplicates;
+    json j = json::parse(text, std::ref(duplicates), true, false);
+    if (duplicates.duplicate) return makeError(name + ": " + *duplicates.duplicate + ": key given more than once");
+    return j;
   } catch (const json::parse_error& e) {
     return makeError(name + ": malformed JSON: " + e.what());
   } catch (const json::exception& e) {

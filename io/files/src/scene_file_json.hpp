@@ -35,6 +35,8 @@ std::string child(const std::string& path, size_t index);
 
 // Levenshtein distance, for "did you mean" on a mistyped key.
 size_t editDistance(const std::string& a, const std::string& b);
+// A key as a message shows it: at most 80 bytes, longer ones cut with their size.
+std::string shownKey(const std::string& key);
 
 // An object whose keys must all be in `allowed`: a typo is an error, not a silently ignored key.
 class Object {
@@ -49,13 +51,14 @@ class Object {
         size_t best = 3;  // suggest a key at most two edits away
         for (const char* a : allowed) {
           list += std::string(list.empty() ? "" : ", ") + a;
+          if (key.size() > 64) continue;  // no key of the format is that long
           if (const size_t d = editDistance(key, a); d < best) {
             best = d;
             closest = a;
           }
         }
         const std::string hint = closest.empty() ? "" : "did you mean \"" + closest + "\"? ";
-        fail(child(path_, key), "unknown key (" + hint + "allowed here: " + list + ")");
+        fail(child(path_, shownKey(key)), "unknown key (" + hint + "allowed here: " + list + ")");
       }
     }
   }

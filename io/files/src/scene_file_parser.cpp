@@ -13,6 +13,7 @@
 #include "needlesteer/engine/paper_scene.hpp"
 #include "needlesteer/io/common/file_text.hpp"
 #include "needlesteer/io/meshing/tet_mesh_file.hpp"
+#include "json_duplicate_keys.hpp"
 #include "scene_file_json.hpp"
 
 namespace needlesteer::io {
@@ -46,64 +47,6 @@ using scene_json::vec3;
 
 // ---------------------------------------------------------------------------------------------------
 // The scene document.
-
-// Duplicate keys: nlohmann keeps the last one silently, so the parser callback tracks the keys of
-// every open object and remembers the JSON path of the first repetition.
-class DuplicateKeyCheck {
- public:
-  bool operator()(int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        countElement();
-        stack_.push_back({event == json::parse_event_t::object_start, {}, {}, -1});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        if (!stack_.empty()) stack_.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        if (stack_.empty()) break;
-        const std::string key = parsed.get<std::string>();
-        stack_.back().key = key;
-        if (!stack_.back().keys.insert(key).second && !duplicate) duplicate = path(stack_.size());
-        break;
-      }
-      case json::parse_event_t::value:
-        countElement();
-        break;
-    }
-    return true;
-  }
-  std::optional<std::string> duplicate;
-  // The path of the value being read: where a number overflowed.
-  std::string currentPath() const {
-    if (stack_.empty()) return "";
-    return path(stack_.size() - 1) + selector(stack_.back(), stack_.back().index + 1);
-  }
-
- private:
-  struct Frame {
-    bool object;
-    std::set<std::string> keys;
-    std::string key;
-    long index;
-  };
-  static std::string selector(const Frame& f, long index) {
-    std::string s(1, '/');
-    s += f.object ? pointerToken(f.key) : std::to_string(index);
-    return s;
-  }
-  void countElement() {
-    if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
-  }
-  std::string path(size_t frames) const {
-    std::string p;
-    for (size_t i = 0; i < frames; ++i) p += selector(stack_[i], stack_[i].index);
-    return p;
-  }
-  std::vector<Frame> stack_;
-};
 
 std::string lineColumn(const std::string& text, size_t byte) {
   // nlohmann's byte is the 1-based position of the last character read.
@@ -166,6 +109,9 @@ class SceneParser {
     if (o.has("robot")) robot(o["robot"], o.path("robot"), f);
     f.steps = o.has("steps") ? integer(o["steps"], o.path("steps"), 0)
                              : (f.robotSchedule.empty() ? 1 : f.robotSchedule.back().step);
+    if (f.steps > kMaxSceneSteps)
+      fail(o.has("steps") ? o.path("steps") : o.path("robot"),
+           "at most " + std::to_string(kMaxSceneSteps) + " steps, got " + std::to_string(f.steps));
     f.report = o.has("report") ? report(o["report"], o.path("report"), f)
                                : std::vector<ReportPoint>{{ReportPoint::Kind::NeedleTip, 0, "needle_tip"}};
     return f;

@@ -35,6 +35,10 @@ struct ReportPoint {
   std::string name;  // as written in the file: "needle_tip", "needle_node:K", "tissue_node:K", "marker:K"
 };
 
+// The most steps a scene runs (its "steps", `solve --steps`): hours of simulation; 2147483647 was
+// accepted and ran until killed.
+inline constexpr int kMaxSceneSteps = 1000000;
+
 struct SceneFile {
   std::string sourceName;  // the name errors use (the file name)
   engine::SceneDescription description;
