@@ -7,6 +7,7 @@
 #include <locale>
 #include <tuple>
 
+#include "recording_checks.hpp"
 #include "recording_sqlite.hpp"
 
 namespace needlesteer::io {
@@ -135,16 +136,17 @@ engine::Status RecordingReader::load() {
     return engine::makeError("cannot open " + name + ": not a NeedleSteer recording (format '" + format +
                              "')");
   }
-  try {
-    schemaVersion_ = std::stoi(version);
-  } catch (const std::exception&) {
-    return engine::makeError("cannot open " + name + ": bad schema version '" + version + "'");
-  }
+  // An integer, written as one ("1.5" read as 1 before).
+  const bool digits = !version.empty() && version.size() <= 9 &&
+                      std::all_of(version.begin(), version.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (!digits) return engine::makeError("cannot open " + name + ": bad schema version '" + version + "'");
+  schemaVersion_ = std::stoi(version);
   if (schemaVersion_ < 1 || schemaVersion_ > detail::kRecordingSchemaVersion) {
     return engine::makeError("cannot open " + name + ": schema version " + version +
                              ", this NeedleSteer reads 1 to " +
                              std::to_string(detail::kRecordingSchemaVersion));
   }
+  if (engine::Status st = detail::checkRecording(db_, name); !st) return st;
   Statement session(
       db_, "SELECT started_utc, started_unix_ns, scenario_json, parameters_json, software_json FROM session");
   if (!session.ok() || session.step() != SQLITE_ROW) {
