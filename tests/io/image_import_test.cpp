@@ -7,6 +7,7 @@
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -465,6 +466,41 @@ TEST(ImportErrors, PngIsNotSupported) {
   ASSERT_FALSE(result.ok());
   EXPECT_TRUE(contains(result.error(), png) && contains(result.error(), "unsupported file type '.png'"))
       << result.error();
+}
+
+// Issue 18: headers that claim 60000 × 60000 voxels over 100 bytes of data took 7.1 GB and 25–42 s before
+// bad_alloc or a "truncated" error; a data file that is a device was read. Each is now refused before
+// the voxels are allocated: the process's peak memory (the kernel's ru_maxrss) stays far below 7 GB.
+TEST(ImportErrors, HeadersThatClaimMoreThanTheirDataHoldAreRefusedBeforeAllocating) {
+  TempDir dir("claims");
+  writeText(dir / "big.raw", std::string(100, '\x11'));
+  writeText(dir / "big.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 60000 60000 1\nElementType = MET_SHORT\n"
+                             "ElementSpacing = 1 1 1\nElementDataFile = big.raw\n");
+  writeText(dir / "big.nhdr", "NRRD0004\ntype: short\ndimension: 3\nsizes: 60000 60000 1\nspacings: 1 1 1\n"
+                              "encoding: raw\nendian: little\ndata file: big.raw\n");
+  // gzip: 1000 bytes can hold at most 1032 times as much.
+  writeText(dir / "inline.nrrd", "NRRD0004\ntype: short\ndimension: 3\nsizes: 60000 60000 1\nspacings: 1 1 1\n"
+                                 "encoding: gzip\nendian: little\n\n" + std::string(1000, '\x1f'));
+  writeText(dir / "zero.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 4 4 1\nElementType = MET_SHORT\n"
+                              "ElementSpacing = 1 1 1\nElementDataFile = /dev/zero\n");
+  writeText(dir / "random.nhdr", "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 4 1\nspacings: 1 1 1\n"
+                                 "encoding: raw\nendian: little\ndata file: /dev/urandom\n");
+  const std::pair<const char*, const char*> cases[] = {
+      {"big.mhd", "its data can hold at most 100 bytes, the header announces 7200000000"},
+      {"big.nhdr", "its data can hold at most 100 bytes, the header announces 7200000000"},
+      {"inline.nrrd", "its data can hold at most 1032000 bytes, the header announces 7200000000"},
+      {"zero.mhd", "its data file is not a regular file"},
+      {"random.nhdr", "its data file is not a regular file"},
+  };
+  for (const auto& [name, expected] : cases) {
+    const std::string file = (dir / name).string();
+    auto r = importImage(file);
+    ASSERT_FALSE(r.ok()) << name;
+    EXPECT_TRUE(contains(r.error(), file) && contains(r.error(), expected)) << r.error();
+  }
+  rusage usage{};
+  ASSERT_EQ(getrusage(RUSAGE_SELF, &usage), 0);
+  EXPECT_LT(usage.ru_maxrss, 1024L * 1024L) << "peak " << usage.ru_maxrss << " KiB";  // under 1 GiB
 }
 
 TEST(ImportErrors, TruncatedAndCorruptCopiesOfRealFiles) {

@@ -179,6 +179,23 @@ std::string oneLine(std::string text) {
   return out;
 }
 
+// A data file named by a header that is a device or a pipe (/dev/zero, /dev/urandom): never read.
+constexpr long long kNotARegularFile = -2;
+
+// The size of a header's detached data file (relative to the header's folder): kNotARegularFile for a
+// device or a pipe, −1 for a name that is a pattern or a list, or a file that cannot be sized.
+long long dataFileBytes(const std::string& dataFile, const std::string& header) {
+  if (dataFile.empty() || dataFile == "LIST" || dataFile.find('%') != std::string::npos ||
+      dataFile.find(' ') != std::string::npos)
+    return -1;
+  std::error_code ec;
+  fs::path data = dataFile;
+  if (data.is_relative()) data = fs::path(header).parent_path() / data;
+  if (fs::exists(data, ec) && !fs::is_regular_file(data, ec)) return kNotARegularFile;
+  const auto size = fs::file_size(data, ec);
+  return ec ? -1 : static_cast<long long>(size);
+}
+
 // For uncompressed MetaImage data: the bytes the data file holds, or −1 when that cannot be told.
 long long metaImageDataBytes(itk::MetaImageIO& io, const std::string& header) {
   MetaImage* meta = io.GetMetaImagePointer();
@@ -197,15 +214,58 @@ long long metaImageDataBytes(itk::MetaImageIO& io, const std::string& header) {
     const auto size = fs::file_size(header, ec);
     return ec ? -1 : static_cast<long long>(size) - static_cast<long long>(eol + 1);
   }
-  if (dataFile.empty() || dataFile == "LIST" || dataFile.find('%') != std::string::npos ||
-      dataFile.find(' ') != std::string::npos || meta->HeaderSize() < 0) {
-    return -1;
+  if (meta->HeaderSize() < 0) return -1;
+  const long long size = dataFileBytes(dataFile, header);
+  return size < 0 ? size : size - meta->HeaderSize();
+}
+
+// NRRD (docs: teem's format definition): the most voxel bytes the file, or its detached data file, can
+// hold, read from the header before ITK allocates anything: raw data hold their size; gzip at most
+// 1032 times its size (deflate's largest ratio); ASCII at most one value per 2 characters (times the
+// component size). −1 when that cannot be told (bzip2, hex, byte or line skips, a list of files).
+long long nrrdDataBytes(const std::string& path, std::size_t componentSize) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(1 << 16, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.rfind("NRRD", 0) != 0) return -1;
+  std::string encoding = "raw", dataFile;
+  std::size_t end = std::string::npos, at = 0;
+  while (at < head.size()) {
+    const std::size_t eol = head.find('\n', at);
+    if (eol == std::string::npos) return -1;
+    std::string line = head.substr(at, eol - at);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    at = eol + 1;
+    if (line.empty()) {
+      end = at;
+      break;
+    }
+    const std::size_t colon = line.find(':');
+    if (colon == std::string::npos || line[0] == '#') continue;
+    std::string key = line.substr(0, colon), value = line.substr(colon + 1);
+    if (key.find(":=") != std::string::npos || (!value.empty() && value[0] == '=')) continue;  // key/value pairs
+    value.erase(0, value.find_first_not_of(' '));
+    if (key == "encoding") encoding = value;
+    if (key == "data file" || key == "datafile") dataFile = value;
+    if (key == "byte skip" || key == "byteskip" || key == "line skip" || key == "lineskip") return -1;
   }
-  fs::path data = dataFile;
-  if (data.is_relative()) data = fs::path(header).parent_path() / data;
-  const auto size = fs::file_size(data, ec);
-  if (ec) return -1;
-  return static_cast<long long>(size) - meta->HeaderSize();
+  std::error_code ec;
+  long long size = -1;
+  if (!dataFile.empty()) {
+    size = dataFileBytes(dataFile, path);
+    if (size < 0) return size;
+  } else {
+    if (end == std::string::npos) return -1;
+    const auto s = fs::file_size(path, ec);
+    if (ec) return -1;
+    size = static_cast<long long>(s) - static_cast<long long>(end);
+  }
+  if (encoding == "raw") return size;
+  if (encoding == "gzip" || encoding == "gz") return size * 1032;
+  if (encoding == "ascii" || encoding == "text" || encoding == "txt")
+    return (size + 1) / 2 * static_cast<long long>(componentSize);
+  return -1;
 }
 
 // NIfTI readers take a short (or cut gzip) file without complaint: count the voxel bytes it really holds.
@@ -370,19 +430,19 @@ Result<ImportResult> importWithItk(const std::string& path, Format format, const
     const IOC type = io->GetComponentType();
     // Other types than int16 pass through a buffer of their own type first.
     const std::size_t staged = type == IOC::SHORT ? 0 : (bytes + sizeof(Voxel) - 1) / sizeof(Voxel);
-    if (auto ok = detail::checkMemory(count + staged, path); !ok) return engine::makeError(ok.error());
-    try {
-      volume.voxels.resize(count);
-    } catch (const std::bad_alloc&) {
-      return engine::makeError("cannot import " + inQuotes(path) + ": not enough memory for " +
-                               std::to_string(count) + " voxels");
-    }
-    detail::ConversionStats stats;
-    if (format == Format::MetaImage) {
-      const long long available = metaImageDataBytes(static_cast<itk::MetaImageIO&>(*io), path);
+    // What the file can hold, before anything is allocated (a 100-byte data file under a header of
+    // 60000 × 60000 voxels took 7.1 GB and 35 s before it was found truncated).
+    if (format == Format::MetaImage || format == Format::Nrrd) {
+      const long long available = format == Format::MetaImage
+                                      ? metaImageDataBytes(static_cast<itk::MetaImageIO&>(*io), path)
+                                      : nrrdDataBytes(path, componentSize);
+      if (available == kNotARegularFile) {
+        return engine::makeError("cannot import " + inQuotes(path) +
+                                 ": its data file is not a regular file (a device or a pipe is never read)");
+      }
       if (available >= 0 && static_cast<std::size_t>(available) < bytes) {
         return engine::makeError("cannot import " + inQuotes(path) +
-                                 ": it is truncated: its data file holds " + std::to_string(available) +
+                                 ": it is truncated: its data can hold at most " + std::to_string(available) +
                                  " bytes, the header announces " + std::to_string(bytes));
       }
     }
@@ -394,6 +454,14 @@ Result<ImportResult> importWithItk(const std::string& path, Format format, const
                                  std::to_string(needed));
       }
     }
+    if (auto ok = detail::checkMemory(count + staged, path); !ok) return engine::makeError(ok.error());
+    try {
+      volume.voxels.resize(count);
+    } catch (const std::bad_alloc&) {
+      return engine::makeError("cannot import " + inQuotes(path) + ": not enough memory for " +
+                               std::to_string(count) + " voxels");
+    }
+    detail::ConversionStats stats;
     std::unique_ptr<char[]> raw;
     {
       std::optional<CerrCapture> capture;
