@@ -384,7 +384,7 @@ void IgtlRobotLink::handleMessage(const IgtlMessage& m) {
     // some arbitrary orientation by the quaternion conversion.
     const Eigen::Matrix3d r = t->matrix.topLeftCorner<3, 3>();
     const double offOrthonormal = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-    if (!(offOrthonormal < 1e-3) || !(r.determinant() > 0))
+    if (!isRotationMm(t->matrix))
       return reject("the pose's rotation part is not a rotation (|RᵀR − I| = " + std::to_string(offOrthonormal) +
                     ", det = " + std::to_string(r.determinant()) + ")");
     const engine::Pose pose = poseFromMatrixMm(t->matrix);

@@ -40,6 +40,12 @@ Eigen::Matrix4d poseToMatrixMm(const engine::Pose& pose) {
   return m;
 }
 
+bool isRotationMm(const Eigen::Matrix4d& matrix) {
+  const Eigen::Matrix3d r = matrix.topLeftCorner<3, 3>();
+  const double offOrthonormal = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  return offOrthonormal < 1e-3 && r.determinant() > 0 && matrix.topRightCorner<3, 1>().allFinite();
+}
+
 engine::Pose poseFromMatrixMm(const Eigen::Matrix4d& matrix) {
   engine::Pose p;
   p.position = matrix.topRightCorner<3, 1>() * 1e-3;

@@ -58,10 +58,14 @@ constexpr double kSendTimeout = 0.05;
 struct RobotSimServer::Client {
   std::unique_ptr<IgtlChannel> channel;
   std::uint64_t id = 0;
+  std::uint64_t rejectionsCounted = 0;  // of channel->rejectedCount()
 };
 
 engine::Status validate(const RobotSimOptions& o) {
-  if (!(o.maxSpeed > 0) || !std::isfinite(o.maxSpeed)) return engine::makeError("robot-sim: velocity must be > 0");
+  // 10 m/s: far beyond any needle-insertion robot (the paper's moves at 25 mm/s; a test drives a plant
+  // that cannot follow at 5 m/s); --velocity 1e308 was accepted.
+  if (!(o.maxSpeed > 0 && o.maxSpeed <= 10.0))
+    return engine::makeError("robot-sim: velocity must be in (0, 10000] mm/s");
   if (!(o.maxAngularSpeed > 0)) return engine::makeError("robot-sim: angular velocity must be > 0");
   if (!(o.rate >= 1 && o.rate <= 1000)) return engine::makeError("robot-sim: rate must be 1 to 1000 Hz");
   if (!o.home.position.allFinite()) return engine::makeError("robot-sim: home pose is not finite");
@@ -226,7 +230,10 @@ void RobotSimServer::run() {
         for (const IgtlMessage& m : clients[i].channel->receive(i == 0 ? std::min(wait, 0.001) : 0.0)) {
           handle(clients, clients[i], m);
         }
-        rejected_ += clients[i].channel->takeRejections().size();
+        (void)clients[i].channel->takeRejections();
+        const std::uint64_t rejected = clients[i].channel->rejectedCount();  // every one, not the reasons kept
+        rejected_ += rejected - clients[i].rejectionsCounted;
+        clients[i].rejectionsCounted = rejected;
       }
     }
     sweep();
@@ -318,6 +325,20 @@ void RobotSimServer::handle(std::vector<Client>& clients, Client& client, const 
       ++rejected_;
       return;
     }
+    // A command is its whole text: "START_UP\0EMERGENCY" executed START_UP. Control bytes are refused.
+    const std::size_t declared = m.content.size() >= 4 ? (std::size_t{m.content[2]} << 8 | m.content[3]) : 0;
+    const bool control = declared != s->text.size() ||
+                         std::any_of(s->text.begin(), s->text.end(), [](char c) {
+                           return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+                         });
+    if (control) {
+      ++rejected_;
+      if (silent_) return;
+      auto ack = encodeString({"ACK_" + m.header.deviceName.substr(4), "ERROR: a command with control bytes is refused", 3},
+                              igtlNow());
+      if (ack) (void)client.channel->send(*ack, kSendTimeout);
+      return;
+    }
     std::string next, reply;
     bool changed = false;
     {
@@ -355,6 +376,11 @@ void RobotSimServer::handle(std::vector<Client>& clients, Client& client, const 
   } else if (m.header.type == "TRANSFORM" && m.header.deviceName == options_.targetDevice) {
     auto t = decodeTransform(m);
     if (!t) {
+      ++rejected_;
+      return;
+    }
+    // A zero block, 1e30·I or a mirror would be followed as some arbitrary orientation.
+    if (!isRotationMm(t->matrix)) {
       ++rejected_;
       return;
     }

@@ -36,6 +36,8 @@ class IgtlChannel {
   // closed and closeReason() says why.
   std::vector<IgtlMessage> receive(double timeoutSeconds);
   std::vector<std::string> takeRejections() { return parser_.takeRejections(); }
+  // Every message rejected so far (takeRejections keeps at most 100 reasons between two calls).
+  std::uint64_t rejectedCount() const { return parser_.rejected(); }
   const std::string& closeReason() const { return closeReason_; }
   void close(const std::string& reason = "closed here");
 

@@ -86,5 +86,8 @@ class RobotLink {
 // float32 precision).
 Eigen::Matrix4d poseToMatrixMm(const engine::Pose& pose);
 engine::Pose poseFromMatrixMm(const Eigen::Matrix4d& matrix);
+// Whether such a matrix is a pose: its 3 × 3 block a rotation within float32 rounding (|RᵀR − I| < 1e-3,
+// det > 0) and its translation finite. The robot link and the simulated robot refuse anything else.
+bool isRotationMm(const Eigen::Matrix4d& matrix);
 
 }  // namespace needlesteer::io
