@@ -22,15 +22,8 @@ constexpr int kMaxLatency = 1000;      // markers.latency [commands]: about 10 s
 // 40 × 20 × 10 cells, 5.97 GB at 80 × 40 × 20, so about 47 KB per cell and simulation at scale.
 constexpr double kBytesPerCell = 47e3;
 
-// A key or value as a message shows it: at most 80 bytes (a 50 MB key was echoed whole).
-std::string shown(const std::string& text) {
-  constexpr std::size_t kShown = 80;
-  if (text.size() <= kShown) return text;
-  return text.substr(0, kShown - 20) + "... (" + std::to_string(text.size()) + " bytes)";
-}
-
 Error badValue(const std::string& key, const std::string& value, const std::string& why) {
-  return makeError("scenario key '" + shown(key) + "': " + why + ", got '" + shown(value) + "'");
+  return makeError("scenario key '" + shownInMessage(key) + "': " + why + ", got '" + shownInMessage(value) + "'");
 }
 
 // A key whose value is one of a few names: sets `out` to the named one, or names what it must be.
@@ -97,7 +90,7 @@ Result<double> parseRange(const std::string& key, const std::string& value, bool
   if (!v) return makeError(v.error());
   if (!((zeroAllowed ? *v >= 0 : *v > 0) && *v <= hi)) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "must be in %s0, %g] %s", zeroAllowed ? "[" : "(", hi, unit);
+    std::snprintf(buf, sizeof buf, "must be in %s0, %g]%s%s", zeroAllowed ? "[" : "(", hi, *unit ? " " : "", unit);
     return badValue(key, value, buf);
   }
   return *v;
@@ -163,7 +156,6 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     m.markerSeed = static_cast<unsigned>(*v);
     return {};
   }
-  double* target = nullptr;
   if (key == "solver.step_length") {
     auto v = parseNumber(key, value);
     if (!v) return makeError(v.error());
@@ -207,25 +199,37 @@ Status applyOverride(ModelParameters& m, const std::string& key, const std::stri
     m.maxStepMove = *v;
     return {};
   }
-  if (key == "tissue.E") target = &m.tissueE;
-  else if (key == "tissue.nu") target = &m.tissueNu;
-  else if (key == "mu_n") target = &m.muN;
-  else if (key == "d_n") target = &m.dN;
-  else if (key == "needle.E") target = &m.needleE;
-  else if (key == "markers.noise") target = &m.markerNoise;
-  if (!target) return makeError("unknown scenario key '" + shown(key) + "'");
-  auto v = parseNumber(key, value);
-  if (!v) return makeError(v.error());
-  if (key == "tissue.nu" && !(*v > -1 && *v < 0.5)) return badValue(key, value, "must be in (-1, 0.5)");
-  if (key == "mu_n" && !(*v >= 0 && *v <= 1)) return badValue(key, value, "must be in [0, 1]");
+  if (key == "tissue.nu") {
+    auto v = parseNumber(key, value);
+    if (!v) return makeError(v.error());
+    if (!(*v > -1 && *v < 0.5)) return badValue(key, value, "must be in (-1, 0.5)");
+    m.tissueNu = *v;
+    return {};
+  }
   // Ranges a user could mean, far beyond every material and set-up of the field (a soft foam is 1 kPa,
   // steel 200 GPa, a tracker's noise 0.1 mm).
-  if (key == "markers.noise" && !(*v >= 0 && *v <= 0.01)) return badValue(key, value, "must be in [0, 0.01] m");
-  if (key == "tissue.E" && !(*v > 0 && *v <= 1e9)) return badValue(key, value, "must be in (0, 1e+09] Pa");
-  if (key == "needle.E" && !(*v > 0 && *v <= 1e12)) return badValue(key, value, "must be in (0, 1e+12] Pa");
-  if (key == "d_n" && !(*v > 0 && *v <= 1)) return badValue(key, value, "must be in (0, 1] m");
-  *target = *v;
-  return {};
+  struct Ranged {
+    const char* key;
+    double ModelParameters::*field;
+    bool zeroAllowed;
+    double hi;
+    const char* unit;
+  };
+  static constexpr Ranged kRanged[] = {
+      {"tissue.E", &ModelParameters::tissueE, false, 1e9, "Pa"},
+      {"needle.E", &ModelParameters::needleE, false, 1e12, "Pa"},
+      {"mu_n", &ModelParameters::muN, true, 1.0, ""},
+      {"d_n", &ModelParameters::dN, false, 1.0, "m"},
+      {"markers.noise", &ModelParameters::markerNoise, true, 0.01, "m"},
+  };
+  for (const Ranged& r : kRanged) {
+    if (key != r.key) continue;
+    auto v = parseRange(key, value, r.zeroAllowed, r.hi, r.unit);
+    if (!v) return makeError(v.error());
+    m.*r.field = *v;
+    return {};
+  }
+  return makeError("unknown scenario key '" + shownInMessage(key) + "'");
 }
 
 Status applyOverride(Scenario& s, const std::string& key, const std::string& value) {
@@ -233,15 +237,10 @@ Status applyOverride(Scenario& s, const std::string& key, const std::string& val
     return withFullKey(applyOverride(s.plant, key.substr(6), value), key.substr(6), key);
   }
   if (key == "controller.eta" || key == "controller.max_speed") {
-    auto v = parseNumber(key, value);
+    const bool eta = key == "controller.eta";
+    auto v = eta ? parseRange(key, value, true, 1.0, "") : parseRange(key, value, false, 1.0, "m/s");
     if (!v) return makeError(v.error());
-    if (key == "controller.eta") {
-      if (!(*v >= 0 && *v <= 1)) return badValue(key, value, "must be in [0, 1]");
-      s.eta = *v;
-    } else {
-      if (!(*v > 0 && *v <= 1)) return badValue(key, value, "must be in (0, 1] m/s");
-      s.maxSpeed = *v;
-    }
+    (eta ? s.eta : s.maxSpeed) = *v;
     return {};
   }
   if (key == "controller.jacobian_markers") {

@@ -22,6 +22,7 @@ struct SparseCholesky::Impl {
   mutable Eigen::MatrixXd permuted;
   int n = 0;
   bool numeric = false;
+  bool notPositiveDefinite = false;
 
   Impl() {
     cholmod_start(&common);
@@ -94,11 +95,13 @@ Status SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
 }
 
 Status SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
+  impl_->notPositiveDefinite = false;
   if (!impl_->factor || A.rows() != impl_->n) return makeError("sparse Cholesky: factorize() before analyze()");
   cholmod_sparse a = Impl::view(A);
   cholmod_factorize(&a, impl_->factor, &impl_->common);
   impl_->numeric = impl_->common.status == CHOLMOD_OK;
-  if (impl_->common.status == CHOLMOD_NOT_POSDEF)
+  impl_->notPositiveDefinite = impl_->common.status == CHOLMOD_NOT_POSDEF;
+  if (impl_->notPositiveDefinite)
     return makeError("sparse Cholesky: the matrix is not positive definite (at column " +
                      std::to_string(impl_->factor->minor) + "): check the fixed nodes and the regularisation");
   if (!impl_->numeric)
@@ -108,6 +111,7 @@ Status SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
 }
 
 bool SparseCholesky::factorized() const { return impl_->numeric; }
+bool SparseCholesky::notPositiveDefinite() const { return impl_->notPositiveDefinite; }
 int SparseCholesky::size() const { return impl_->n; }
 
 void SparseCholesky::solve(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) const {

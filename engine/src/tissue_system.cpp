@@ -67,7 +67,7 @@ Status TissueSystem::assembleAndFactorise(SparseCholesky& chol) {
   if (chol.size() != a_.rows())
     if (Status st = chol.analyze(a_); !st) return st;
   Status st = chol.factorize(a_);
-  if (!st && tangent_ == TissueTangent::full && st.error().find("not positive definite") != std::string::npos) {
+  if (!st && tangent_ == TissueTangent::full && chol.notPositiveDefinite()) {
     // this step on R K0 Rᵀ
     ++tangentFallbacks_;
     if (Status as = assembleSystem(a_); !as) return as;

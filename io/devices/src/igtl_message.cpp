@@ -258,7 +258,9 @@ engine::Result<IgtlString> decodeString(const IgtlMessage& message) {
   IgtlString out;
   out.deviceName = message.header.deviceName;
   out.encoding = m->GetEncoding();
-  out.text = m->GetString();
+  // The bytes its length field declares, a NUL among them included: the library's C string stops at the
+  // first NUL, and "START_UP\0EMERGENCY" read as START_UP.
+  out.text.assign(reinterpret_cast<const char*>(c.data() + 4), length);
   return out;
 }
 

@@ -382,11 +382,12 @@ void IgtlRobotLink::handleMessage(const IgtlMessage& m) {
     if (!t) return reject(t.error());
     // A rotation, within float32 rounding: anything else (a zero or sheared block) would be read as
     // some arbitrary orientation by the quaternion conversion.
-    const Eigen::Matrix3d r = t->matrix.topLeftCorner<3, 3>();
-    const double offOrthonormal = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-    if (!isRotationMm(t->matrix))
+    if (!isRotationMm(t->matrix)) {
+      const Eigen::Matrix3d r = t->matrix.topLeftCorner<3, 3>();
+      const double offOrthonormal = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
       return reject("the pose's rotation part is not a rotation (|RᵀR − I| = " + std::to_string(offOrthonormal) +
                     ", det = " + std::to_string(r.determinant()) + ")");
+    }
     const engine::Pose pose = poseFromMatrixMm(t->matrix);
     // Only a pose newer than the last one shows a live controller (a frozen one may re-send its last).
     if (t->timestamp > lastPoseStamp_) {

@@ -325,12 +325,11 @@ void RobotSimServer::handle(std::vector<Client>& clients, Client& client, const 
       ++rejected_;
       return;
     }
-    // A command is its whole text: "START_UP\0EMERGENCY" executed START_UP. Control bytes are refused.
-    const std::size_t declared = m.content.size() >= 4 ? (std::size_t{m.content[2]} << 8 | m.content[3]) : 0;
-    const bool control = declared != s->text.size() ||
-                         std::any_of(s->text.begin(), s->text.end(), [](char c) {
-                           return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
-                         });
+    // A command is its whole text (decodeString keeps every declared byte): one with a control byte, as
+    // "START_UP\0EMERGENCY" (executed as START_UP before), is refused.
+    const bool control = std::any_of(s->text.begin(), s->text.end(), [](char c) {
+      return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+    });
     if (control) {
       ++rejected_;
       if (silent_) return;

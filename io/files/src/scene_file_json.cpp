@@ -43,12 +43,6 @@ std::string pointerToken(const std::string& key) {
 std::string child(const std::string& path, const std::string& key) { return path + "/" + pointerToken(key); }
 std::string child(const std::string& path, size_t index) { return path + "/" + std::to_string(index); }
 
-std::string shownKey(const std::string& key) {
-  constexpr std::size_t kShown = 80;
-  if (key.size() <= kShown) return key;
-  return key.substr(0, kShown - 20) + "... (" + std::to_string(key.size()) + " bytes)";
-}
-
 // Levenshtein distance, for "did you mean" on a mistyped key.
 size_t editDistance(const std::string& a, const std::string& b) {
   std::vector<size_t> row(b.size() + 1);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "needlesteer/engine/result.hpp"
 #include "needlesteer/engine/tet_mesh.hpp"
 #include "needlesteer/engine/types.hpp"
 
@@ -35,8 +36,6 @@ std::string child(const std::string& path, size_t index);
 
 // Levenshtein distance, for "did you mean" on a mistyped key.
 size_t editDistance(const std::string& a, const std::string& b);
-// A key as a message shows it: at most 80 bytes, longer ones cut with their size.
-std::string shownKey(const std::string& key);
 
 // An object whose keys must all be in `allowed`: a typo is an error, not a silently ignored key.
 class Object {
@@ -58,7 +57,7 @@ class Object {
           }
         }
         const std::string hint = closest.empty() ? "" : "did you mean \"" + closest + "\"? ";
-        fail(child(path_, shownKey(key)), "unknown key (" + hint + "allowed here: " + list + ")");
+        fail(child(path_, engine::shownInMessage(key)), "unknown key (" + hint + "allowed here: " + list + ")");
       }
     }
   }

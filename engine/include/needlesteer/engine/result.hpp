@@ -49,4 +49,12 @@ class [[nodiscard]] Status {
 
 inline Error makeError(std::string message) { return Error{std::move(message)}; }
 
+// User text (a key, a value) as a message quotes it: at most 80 bytes, a longer one cut and its size
+// given (a 50 MB key was once echoed whole).
+inline std::string shownInMessage(const std::string& text) {
+  constexpr std::size_t kShown = 80;
+  if (text.size() <= kShown) return text;
+  return text.substr(0, kShown - 20) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
 }  // namespace needlesteer::engine

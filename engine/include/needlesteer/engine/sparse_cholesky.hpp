@@ -27,6 +27,8 @@ class SparseCholesky {
   // not positive definite.
   Status factorize(const Eigen::SparseMatrix<double>& A);
   bool factorized() const;
+  // The last factorize() failed because A is not positive definite (not for another reason).
+  bool notPositiveDefinite() const;
   int size() const;
 
   // x = A⁻¹ b (b may have several columns).
